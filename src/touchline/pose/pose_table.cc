@@ -34,7 +34,7 @@ const std::vector<std::string>& PoseCsvColumns() {
   return kColumns;
 }
 
-std::string FormatPoseCsvHeader() { return CsvLine(PoseCsvColumns()) + "\n"; }
+std::string FormatPoseCsvHeader() { return CsvLine(PoseCsvColumns()); }
 
 std::string FormatPoseCsvRow(const PoseKeypoints& p) {
   std::string line =
