@@ -47,6 +47,24 @@ std::filesystem::path TempDir() {
   return dir;
 }
 
+std::filesystem::path VideoCorpusDir() {
+  const char* binary_dir = std::getenv("TOUCHLINE_BINARY_DIR");
+  const std::filesystem::path dir =
+      binary_dir ? std::filesystem::path(binary_dir) / "temp" / "video_corpus"
+                 : std::filesystem::temp_directory_path() / "touchline_video_corpus";
+  // scripts/ of the source tree, found from this file's path.
+  const auto script =
+      std::filesystem::path(__FILE__).parent_path().parent_path().parent_path().parent_path() /
+      "scripts" / "make_video_corpus.sh";
+  const auto clip = DataPath("videos/dfl-bundesliga-08fd33_4/08fd33_4.mp4");
+  const std::string command =
+      "bash '" + script.string() + "' '" + dir.string() + "' '" + clip.string() + "'";
+  if (std::system(command.c_str()) != 0) {
+    ADD_FAILURE() << "building the video corpus failed: " << command;
+  }
+  return dir;
+}
+
 std::filesystem::path TouchlineBinary() {
   const char* dir = std::getenv("TOUCHLINE_BINARY_DIR");
   std::filesystem::path base = dir ? dir : ".";

@@ -14,6 +14,11 @@ std::filesystem::path RequireData(std::string_view relative);
 std::filesystem::path RequireModel(std::string_view relative);
 // A fresh, empty temporary directory unique to the running test.
 std::filesystem::path TempDir();
+// The robustness corpus of broken and unusual videos, built from the shared
+// DFL clip by scripts/make_video_corpus.sh (once per build folder, under
+// TOUCHLINE_BINARY_DIR/temp/video_corpus). ADD_FAILURE()s when it cannot
+// be built (no ffmpeg, no shared clip).
+std::filesystem::path VideoCorpusDir();
 // Path of the built `touchline` binary (for whole-command tests).
 std::filesystem::path TouchlineBinary();
 

@@ -92,7 +92,9 @@ TEST(FrameSource, VariableFrameRateKeepsRealTimestamps) {
   }
 }
 
-TEST(FrameSource, InvalidInputTruncatedVideoIsAnError) {
+// A truncated file gives the frames that decode and says so; one cut so
+// short that its header is gone is an error naming the file.
+TEST(FrameSource, TruncatedVideoGivesWhatDecodes) {
   const fs::path dir = testing::TempDir();
   const fs::path good = dir / "good.mp4";
   RunFfmpeg(fmt::format(
@@ -101,28 +103,36 @@ TEST(FrameSource, InvalidInputTruncatedVideoIsAnError) {
   std::ifstream in(good, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(bytes.size(), 1000u);
-  for (double fraction : {0.5, 0.02}) {
-    const fs::path cut = dir / fmt::format("cut{}.mp4", static_cast<int>(fraction * 100));
-    std::ofstream(cut, std::ios::binary)
-        .write(bytes.data(), static_cast<std::streamsize>(bytes.size() * fraction));
-    auto source = OpenUri(cut);
-    std::string message;
-    if (!source) {
-      message = source.error().ToString();
-    } else {
-      while (true) {
-        auto next = (*source)->Next();
-        if (!next) {
-          message = next.error().ToString();
-          break;
-        }
-        if (!next->has_value()) break;
+  const fs::path half = dir / "cut50.mp4";
+  std::ofstream(half, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+  auto source = OpenUri(half);
+  ASSERT_TRUE(source.has_value()) << source.error().ToString();
+  const auto frames = ReadAll(**source);
+  EXPECT_GT(frames.size(), 10u);
+  EXPECT_LT(frames.size(), 40u);
+  EXPECT_TRUE((*source)->Report().truncated);
+  for (size_t i = 1; i < frames.size(); ++i) EXPECT_GT(frames[i].time_ms, frames[i - 1].time_ms);
+
+  const fs::path stub = dir / "cut2.mp4";
+  std::ofstream(stub, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 50));
+  std::string message;
+  auto opened = OpenUri(stub);
+  if (!opened) {
+    message = opened.error().ToString();
+  } else {
+    while (true) {
+      auto next = (*opened)->Next();
+      if (!next) {
+        message = next.error().ToString();
+        break;
       }
+      if (!next->has_value()) break;
     }
-    EXPECT_NE(message.find(cut.string()), std::string::npos)
-        << "truncated to " << fraction << ": expected an error naming the file, got '" << message
-        << "'";
   }
+  EXPECT_NE(message.find(stub.string()), std::string::npos)
+      << "expected an error naming the file, got '" << message << "'";
 }
 
 TEST(FrameSource, InvalidInputGarbageFileAndMissingFile) {
