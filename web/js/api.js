@@ -67,6 +67,8 @@ export const api = {
   analysis: (matchId) => request('GET', `/api/matches/${matchId}/analysis`),
   tracks: (matchId, fromMs, toMs) =>
     request('GET', `/api/matches/${matchId}/tracks`, { query: { from_ms: fromMs, to_ms: toMs } }),
+  pose: (matchId, fromMs, toMs) =>
+    request('GET', `/api/matches/${matchId}/pose`, { query: { from_ms: fromMs, to_ms: toMs } }),
 };
 
 // Media URLs carry the token as a query parameter: a <video src> cannot send headers.

@@ -1,11 +1,21 @@
 // Tracking overlays from `touchline analyze` outputs: boxes, ids and team
 // colours drawn on a canvas over the video for the frame on screen (the
-// frame whose PTS matches the presented media time), and a radar view of the
-// same frame in pitch metres. Tracks are fetched in windows of CHUNK_MS.
+// frame whose PTS matches the presented media time), skeletons from pose.csv
+// (`analyze --pose`) for the same frame, and a radar view of the same frame
+// in pitch metres. Tracks are fetched in windows of CHUNK_MS, poses in
+// windows of POSE_CHUNK_MS, so a full match never loads at once.
 import { api } from './api.js';
 import { createPitch } from './pitch.js';
 
 const CHUNK_MS = 20000;
+// A pose row is ~20 times the bytes of a tracks row (17 keypoints), so pose
+// windows are shorter, the next one is fetched ahead while playing, and only
+// the windows next to the playhead are kept.
+const POSE_CHUNK_MS = 10000;
+const POSE_PREFETCH_MS = 3000;
+// Limbs and joints are drawn only between keypoints the model is at least
+// this sure of (COCO-style visualisation threshold).
+const MIN_KEYPOINT_SCORE = 0.3;
 const DEFAULT_COLOURS = { A: '#e63946', B: '#3a86ff', referee: '#ffd60a', goalkeeper: '#2ec4b6', ball: '#ffffff', other: '#bbbbbb' };
 
 // Team colours from summary.json when it gives them: "color_bgr": [b, g, r]
@@ -42,48 +52,117 @@ export class Overlay {
     this.app = app;
     this.canvas = document.getElementById('overlay');
     this.ctx = this.canvas.getContext('2d');
-    this.layers = { boxes: true, ids: true, ball: true, radar: true };
+    this.layerInputs = [...document.querySelectorAll('#layers input[data-layer]')];
+    this.layers = {};
+    this.syncLayers();
     this.chunks = new Map();
+    this.poseChunks = new Map();
+    this.skeleton = null;  // Limb pairs from the pose answer (keypoints.h CocoSkeleton).
+    this.hasPose = false;
     this.analysis = null;
     this.radarBox = document.getElementById('radar-box');
     this.radar = createPitch(document.getElementById('radar'));
-    for (const input of document.querySelectorAll('#layers input[data-layer]')) {
+    this.skeletonToggle = document.getElementById('skeletons-toggle');
+    this.skeletonInput = this.skeletonToggle.querySelector('input');
+    for (const input of this.layerInputs) {
       input.addEventListener('change', () => {
-        this.layers[input.dataset.layer] = input.checked;
+        this.syncLayers();
         this.draw(this.app.player.mediaTimeMs);
       });
     }
   }
 
+  // From the checkboxes themselves: a reload may restore their state.
+  syncLayers() {
+    for (const input of this.layerInputs) this.layers[input.dataset.layer] = input.checked && !input.disabled;
+  }
+
   setAnalysis(matchId, analysis) {
     this.matchId = matchId;
     this.analysis = analysis && analysis.available && analysis.frame_times_ms.length ? analysis : null;
-    this.chunks.clear();
+    // New maps, not clear(): a window still in flight for the previous match
+    // lands in the old map and is never drawn over this one.
+    this.chunks = new Map();
+    this.poseChunks = new Map();
+    this.hasPose = Boolean(this.analysis && analysis.has_pose);
+    this.skeletonToggle.hidden = !this.hasPose;
+    this.skeletonInput.disabled = !this.hasPose;
+    this.poseErrorShown = false;
+    this.syncLayers();
     this.colours = teamColours(analysis && analysis.summary);
     this.lastDrawn = null;
     this.draw(this.app.player.mediaTimeMs);
   }
 
   chunk(index) {
-    if (!this.chunks.has(index)) {
+    const chunks = this.chunks;
+    if (!chunks.has(index)) {
       const from = index * CHUNK_MS;
       const promise = api.tracks(this.matchId, from, from + CHUNK_MS - 0.001)
-        .then((r) => { this.chunks.set(index, r.frames); this.draw(this.app.player.mediaTimeMs); })
-        .catch(() => this.chunks.delete(index));
-      this.chunks.set(index, promise);
+        .then((r) => { chunks.set(index, r.frames); this.draw(this.app.player.mediaTimeMs); })
+        .catch(() => chunks.delete(index));
+      chunks.set(index, promise);
     }
-    const c = this.chunks.get(index);
+    const c = chunks.get(index);
     return Array.isArray(c) ? c : null;
   }
 
-  // The tracking frame shown at media time tMs, or null.
-  frameAt(tMs) {
+  // The pose frames of window `index` once loaded, else null (fetching).
+  // A failed window stays failed (the error is shown once) instead of being
+  // asked for again on every presented frame.
+  poseChunk(index) {
+    const chunks = this.poseChunks;
+    if (!chunks.has(index)) {
+      const from = index * POSE_CHUNK_MS;
+      const promise = api.pose(this.matchId, from, from + POSE_CHUNK_MS - 0.001)
+        .then((r) => {
+          this.skeleton = r.skeleton;
+          chunks.set(index, r.frames);
+          if (chunks === this.poseChunks) this.draw(this.app.player.mediaTimeMs);
+        })
+        .catch((e) => {
+          chunks.set(index, { error: e.message });
+          if (chunks === this.poseChunks && !this.poseErrorShown) {
+            this.poseErrorShown = true;
+            this.app.toast(`skeletons: ${e.message}`, true);
+          }
+        });
+      chunks.set(index, promise);
+    }
+    const c = chunks.get(index);
+    return Array.isArray(c) ? c : null;
+  }
+
+  // The pose frame at tracking frame time frameTime (null while its window
+  // loads or when pose.csv has no row for that frame), fetching the next
+  // window ahead and dropping windows away from the playhead.
+  poseFrameAt(frameTime) {
+    const index = Math.floor(frameTime / POSE_CHUNK_MS);
+    for (const k of this.poseChunks.keys()) {
+      if (k < index - 1 || k > index + 1) this.poseChunks.delete(k);
+    }
+    if (frameTime >= (index + 1) * POSE_CHUNK_MS - POSE_PREFETCH_MS) this.poseChunk(index + 1);
+    const frames = this.poseChunk(index);
+    if (!frames) return null;
+    return frames.find((f) => Math.abs(f.time_ms - frameTime) < 0.01) || null;
+  }
+
+  // Time of the tracking frame presented at media time tMs, or null when no
+  // tracking frame lies that close (before the first, after the last).
+  frameTimeAt(tMs) {
     const a = this.analysis;
     if (!a) return null;
     const clock = this.app.clock;
     const i = clock.frameAt(tMs);
     const frameTime = a.frame_times_ms[Math.min(i, a.frame_times_ms.length - 1)];
     if (Math.abs(frameTime - tMs) > clock.frameMs) return null;
+    return frameTime;
+  }
+
+  // The tracking frame shown at media time tMs, or null.
+  frameAt(tMs) {
+    const frameTime = this.frameTimeAt(tMs);
+    if (frameTime === null) return null;
     const frames = this.chunk(Math.floor(frameTime / CHUNK_MS));
     if (!frames) return null;
     return frames.find((f) => Math.abs(f.time_ms - frameTime) < 0.01) || null;
@@ -105,6 +184,12 @@ export class Overlay {
     this.radar.clear();
     const frame = this.frameAt(tMs);
     this.canvas.dataset.frame = frame ? String(frame.frame) : '';
+    // Skeletons wait for the frame's tracks too: their colour is the track's.
+    const poseFrame = frame && this.hasPose && this.layers.skeletons ? this.poseFrameAt(frame.time_ms) : null;
+    const posesDrawn = poseFrame && this.skeleton ? this.drawSkeletons(poseFrame, frame) : 0;
+    // What the browser tests wait for: set only once the skeletons are drawn.
+    this.canvas.dataset.poseFrame = posesDrawn ? String(poseFrame.frame) : '';
+    this.canvas.dataset.poses = String(posesDrawn);
     if (!frame) return;
     const lw = Math.max(2, this.canvas.width / 400);
     ctx.lineWidth = lw;
@@ -137,5 +222,56 @@ export class Overlay {
       }
     }
     ctx.setLineDash([]);
+  }
+
+  // Limbs (between keypoints both at least MIN_KEYPOINT_SCORE) and joints of
+  // every pose in the frame, in the colour of its track's box; poses too small
+  // for trustworthy keypoints (reliable = false) thinner and dashed. A dark
+  // edge under each line keeps a limb visible over a shirt of its own colour.
+  // Joints and dashes shrink with the person's box, so that a 30 px far-side
+  // player keeps a readable figure instead of a chain of dots.
+  // Returns how many poses were drawn.
+  drawSkeletons(poseFrame, trackFrame) {
+    const ctx = this.ctx;
+    const byId = new Map(trackFrame.objects.map((o) => [o.id, o]));
+    const base = Math.max(2, this.canvas.width / 400);
+    const seen = (k) => k && k[2] >= MIN_KEYPOINT_SCORE && Number.isFinite(k[0]) && Number.isFinite(k[1]);
+    let drawn = 0;
+    for (const pose of poseFrame.poses) {
+      const track = pose.track_id === null ? null : byId.get(pose.track_id);
+      const colour = track ? colourOf(track, this.colours) : this.colours.other;
+      const kp = pose.keypoints;
+      const width = pose.reliable ? base : Math.max(1, base * 0.6);
+      const path = new Path2D();
+      for (const [a, b] of this.skeleton) {
+        if (!seen(kp[a]) || !seen(kp[b])) continue;
+        path.moveTo(kp[a][0], kp[a][1]);
+        path.lineTo(kp[b][0], kp[b][1]);
+      }
+      const h = pose.box[3] > 0 ? pose.box[3] : 100;
+      const clamp = (v, lo, hi) => Math.min(hi, Math.max(lo, v));
+      ctx.setLineDash(pose.reliable ? [] : [clamp(h / 10, 2, 4), clamp(h / 16, 1.5, 3)]);
+      ctx.lineCap = 'butt';
+      ctx.strokeStyle = 'rgba(0,0,0,0.55)';
+      ctx.lineWidth = width + 2;
+      ctx.stroke(path);
+      ctx.strokeStyle = colour;
+      ctx.lineWidth = width;
+      ctx.stroke(path);
+      ctx.setLineDash([]);
+      const r = clamp(h / 40, 0.8, base * 1.1) * (pose.reliable ? 1 : 0.7);
+      ctx.fillStyle = colour;
+      ctx.strokeStyle = 'rgba(0,0,0,0.55)';
+      ctx.lineWidth = Math.min(1, r / 2);
+      for (const k of kp) {
+        if (!seen(k)) continue;
+        ctx.beginPath();
+        ctx.arc(k[0], k[1], r, 0, 2 * Math.PI);
+        ctx.fill();
+        ctx.stroke();
+      }
+      drawn += 1;
+    }
+    return drawn;
   }
 }

@@ -25,7 +25,10 @@ export class Timeline {
 
   range() {
     const duration = this.app.player.durationMs;
-    if (this.windowS === 0 || duration === 0) return [0, Math.max(duration, 1000)];
+    // The range always holds the playhead: movePlayhead re-renders when it
+    // leaves the range, and after a match switch the old video's time can lie
+    // beyond the new one's duration (or its duration is not known yet).
+    if (this.windowS === 0 || duration === 0) return [0, Math.max(duration, this.app.player.mediaTimeMs, 1000)];
     const w = this.windowS * 1000;
     const start = Math.floor(this.app.player.mediaTimeMs / w) * w;
     return [start, start + w];

@@ -17,6 +17,7 @@ let media;
 let server;
 let browser;
 let matchId;
+let noPoseId;
 let schema;
 
 before(async () => {
@@ -27,10 +28,18 @@ before(async () => {
   fs.writeFileSync(path.join(dir, 'secret.txt'), 'TOP-SECRET');
   h.makeVideo(path.join(media, 'clip.mp4'));
   h.writeTracks(path.join(media, 'clip', 'tracks.csv'));
+  h.writePose(path.join(media, 'clip', 'pose.csv'));
+  // The same clip and tracks without pose.csv: the skeleton toggle is off there.
+  fs.mkdirSync(path.join(media, 'nopose'), { recursive: true });
+  fs.copyFileSync(path.join(media, 'clip.mp4'), path.join(media, 'nopose.mp4'));
+  h.writeTracks(path.join(media, 'nopose', 'tracks.csv'));
   server = await h.startServer({ db, media, token: TOKEN });
   const m = await h.api(server, TOKEN, 'POST', '/api/matches', { name: 'E2E match', video_path: 'clip.mp4' });
   assert.equal(m.status, 201, m.text);
   matchId = m.json.id;
+  const np = await h.api(server, TOKEN, 'POST', '/api/matches', { name: 'No pose match', video_path: 'nopose.mp4' });
+  assert.equal(np.status, 201, np.text);
+  noPoseId = np.json.id;
   schema = (await h.api(server, TOKEN, 'GET', '/api/schema')).json;
   browser = await h.launchBrowser();
 });
@@ -221,6 +230,88 @@ describe('overlay', () => {
       const b = h.boxOfFrame(37);
       const [px] = await h.pixelsAt(page, [await h.videoToPage(page, b.x, b.y + b.h / 2)]);
       assert.ok(!(px[0] > 180 && px[1] < 110), `boxes hidden, got ${px}`);
+    } finally {
+      await context.close();
+    }
+  });
+});
+
+describe('skeletons', () => {
+  // RGBA of the overlay canvas at video pixels (the canvas has the video's
+  // size). Read from the canvas itself: exact positions, no screenshot (the
+  // boxes test checks the composite on screen).
+  const pixels = (page, points) => page.evaluate((pts) => {
+    const ctx = document.getElementById('overlay').getContext('2d');
+    return pts.map(([x, y]) => Array.from(ctx.getImageData(Math.floor(x), Math.floor(y), 1, 1).data));
+  }, points);
+  const isTeamA = ([r, g, b, a]) => a > 200 && r > 180 && g < 110 && b < 120;  // #e63946
+  // Midpoint of track 7's left shin (left_knee-left_ankle), and of its left
+  // forearm (elbow-wrist: the wrist's score is below 0.3, so not drawn).
+  const shin = (n) => { const p = h.poseOfFrame(n); return [p[13][0], (p[13][1] + p[15][1]) / 2]; };
+  const forearm = (n) => { const p = h.poseOfFrame(n); return [(p[7][0] + p[9][0]) / 2, (p[7][1] + p[9][1]) / 2]; };
+  const waitForPoses = (page, frame) => page.waitForFunction((f) => {
+    const d = document.getElementById('overlay').dataset;
+    return d.frame === String(f) && d.poseFrame === String(f);
+  }, frame);
+
+  test('skeletons are drawn on their frame in the track\'s colour, and the toggle hides them', async () => {
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'alice', { matchId });
+    const poseRequests = [];
+    page.on('request', (r) => { if (r.url().includes('/pose')) poseRequests.push(new URL(r.url())); });
+    try {
+      await page.waitForFunction(() => window.touchline.overlay.analysis !== null);
+      const toggle = page.locator('#layers input[data-layer="skeletons"]');
+      assert.ok(await toggle.isVisible(), 'the skeletons toggle is shown when pose.csv exists');
+      assert.ok(await toggle.isEnabled());
+      assert.equal(await toggle.isChecked(), false, 'skeletons start off');
+      await toggle.check();
+      // Track 9 (team B blue, box fixed) is unreliable: its shoulder line is
+      // dashed, so along it some pixels are blue and some are not.
+      const along = [];
+      for (let x = 314; x <= 336; ++x) along.push([x, 264], [x, 265]);  // The line spans rows 264-265.
+      for (const n of [120, 37]) {
+        await h.seekToFrame(page, n);
+        await waitForPoses(page, n);
+        assert.equal(await page.evaluate(() => document.getElementById('overlay').dataset.poses), '2');
+        const [here, earlier, later, arm, ...line] = await pixels(page, [shin(n), shin(n - 4), shin(n + 4), forearm(n), ...along]);
+        assert.ok(isTeamA(here), `frame ${n}: expected team A red on the shin, got ${here}`);
+        assert.ok(!isTeamA(earlier), `frame ${n}: skeleton of frame ${n - 4} drawn (${earlier})`);
+        assert.ok(!isTeamA(later), `frame ${n}: skeleton of frame ${n + 4} drawn (${later})`);
+        assert.ok(!isTeamA(arm), `frame ${n}: limb to a keypoint below 0.3 drawn (${arm})`);
+        const blueness = [];
+        for (let i = 0; i < line.length; i += 2) blueness.push(Math.max(...line.slice(i, i + 2).map(([r, g, b, a]) => (a > 100 ? b - Math.max(r, g) : 0))));
+        assert.ok(blueness.some((v) => v > 30), `frame ${n}: no team B blue on the dashed line: ${blueness}`);
+        assert.ok(blueness.some((v) => v < 10), `frame ${n}: the unreliable pose's line is not dashed: ${blueness}`);
+      }
+
+      // Toggle off: no skeleton, boxes still drawn.
+      await toggle.uncheck();
+      await page.waitForFunction(() => document.getElementById('overlay').dataset.poseFrame === '');
+      const box = h.boxOfFrame(37);
+      const [off, edge] = await pixels(page, [shin(37), [box.x, box.y + box.h / 2]]);
+      assert.ok(!isTeamA(off), `skeletons off, got ${off}`);
+      assert.ok(isTeamA(edge), `skeletons off: the box should still be drawn, got ${edge}`);
+      // Fetched in windows, never the whole file.
+      assert.ok(poseRequests.length > 0);
+      for (const u of poseRequests) {
+        const span = Number(u.searchParams.get('to_ms')) - Number(u.searchParams.get('from_ms'));
+        assert.ok(u.searchParams.has('from_ms') && span > 0 && span <= 10000, `pose request ${u.search}`);
+      }
+
+      // A match without pose.csv: the toggle is hidden and disabled, and
+      // nothing of the previous match's skeletons is drawn there.
+      await toggle.check();
+      await page.selectOption('#match-select', String(noPoseId));
+      await page.waitForFunction(() => window.touchline.player.video.src.includes('nopose.mp4'));
+      await h.waitForVideo(page);
+      await h.seekToFrame(page, 120);
+      await page.waitForFunction(() => document.getElementById('overlay').dataset.frame === '120');
+      assert.equal(await toggle.isVisible(), false);
+      assert.equal(await toggle.isDisabled(), true);
+      assert.equal(await page.evaluate(() => document.getElementById('overlay').dataset.poseFrame), '');
+      const [none] = await pixels(page, [shin(120)]);
+      assert.ok(!isTeamA(none), `no pose.csv, yet a skeleton at the shin: ${none}`);
+      assert.ok(!poseRequests.some((u) => u.pathname.includes(`/matches/${noPoseId}/`)), 'pose asked for a match without pose.csv');
     } finally {
       await context.close();
     }

@@ -1,7 +1,7 @@
 // Test fixtures for the browser tests: a generated match video with a frame
-// counter, a tracks.csv whose boxes move by a known amount every frame, a
-// running `touchline serve` on a free port with a fresh database, and
-// Chromium (Debian's /usr/bin/chromium, never a downloaded browser) driven by
+// counter, a tracks.csv whose boxes move by a known amount every frame and a
+// pose.csv whose skeleton moves with them, a running `touchline serve` on a
+// free port with a fresh database, and Chromium (Debian's /usr/bin/chromium, never a downloaded browser) driven by
 // playwright-core.
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -64,6 +64,50 @@ export function writeTracks(file) {
   fs.writeFileSync(file, `${lines.join('\n')}\n`);
 }
 
+// COCO-17 keypoint order (src/touchline/pose/keypoints.h), as in pose.csv's columns.
+export const COCO_KEYPOINTS = ['nose', 'left_eye', 'right_eye', 'left_ear', 'right_ear',
+  'left_shoulder', 'right_shoulder', 'left_elbow', 'right_elbow', 'left_wrist', 'right_wrist',
+  'left_hip', 'right_hip', 'left_knee', 'right_knee', 'left_ankle', 'right_ankle'];
+
+// Track 7's pose in frame n: a standing figure inside boxOfFrame(n), so it
+// moves with the box. Keypoint index -> [x, y, score]. The left wrist is
+// below the 0.3 drawing threshold, so the left forearm must not be drawn.
+export function poseOfFrame(n) {
+  const { x, y } = boxOfFrame(n);
+  const at = {
+    nose: [30, 10], left_eye: [27, 8], right_eye: [33, 8], left_ear: [24, 10], right_ear: [36, 10],
+    left_shoulder: [15, 30], right_shoulder: [45, 30], left_elbow: [10, 50], right_elbow: [50, 50],
+    left_wrist: [8, 68], right_wrist: [52, 68], left_hip: [20, 70], right_hip: [40, 70],
+    left_knee: [20, 90], right_knee: [40, 90], left_ankle: [20, 115], right_ankle: [40, 115],
+  };
+  return COCO_KEYPOINTS.map((k) => [x + at[k][0], y + at[k][1], k === 'left_wrist' ? 0.2 : 0.9]);
+}
+
+// Track 9's pose (its box is fixed at 300,250 50x80): only the shoulders are
+// seen, so the one limb drawn is the horizontal shoulder line at y = 265,
+// x 310..340; the pose is unreliable (too small), so that line is dashed.
+export function unreliablePose() {
+  return COCO_KEYPOINTS.map((k) => {
+    if (k === 'left_shoulder') return [310, 265, 0.9];
+    if (k === 'right_shoulder') return [340, 265, 0.9];
+    return [0, 0, 0];
+  });
+}
+
+// pose.csv (doc/formats.md) for every frame: track 7 reliable, track 9 not.
+export function writePose(file) {
+  const header = ['frame', 'time_ms', 'track_id', 'box_x_px', 'box_y_px', 'box_w_px', 'box_h_px', 'score', 'reliable'];
+  for (const k of COCO_KEYPOINTS) header.push(`${k}_x_px`, `${k}_y_px`, `${k}_score`);
+  const lines = [header.join(',')];
+  for (let n = 0; n < FRAMES; ++n) {
+    const t = (n * 1000) / FPS;
+    const b = boxOfFrame(n);
+    lines.push([n, t, 7, b.x, b.y, b.w, b.h, 0.9, 1, ...poseOfFrame(n).flat()].join(','));
+    lines.push([n, t, 9, 300, 250, 50, 80, 0.9, 0, ...unreliablePose().flat()].join(','));
+  }
+  fs.writeFileSync(file, `${lines.join('\n')}\n`);
+}
+
 // Starts `touchline serve` and resolves once it prints its URL.
 export async function startServer({ db, media, token, extraArgs = [] }) {
   const args = ['serve', '--db', db, '--port', '0', '--web', webDir(), '--token', token];
@@ -119,8 +163,8 @@ export async function launchBrowser() {
 }
 
 // Opens the UI signed in as `name` (token from the URL, as printed by serve).
-export async function openUi(browser, server, token, name, { matchId } = {}) {
-  const context = await browser.newContext({ viewport: { width: 1400, height: 900 } });
+export async function openUi(browser, server, token, name, { matchId, deviceScaleFactor = 1 } = {}) {
+  const context = await browser.newContext({ viewport: { width: 1400, height: 900 }, deviceScaleFactor });
   const page = await context.newPage();
   page.on('pageerror', (e) => { throw e; });
   const url = new URL(server.url);

@@ -1,19 +1,29 @@
 // Screenshot of the tagging screen over a real `touchline analyze` output:
-// the overlay (boxes, ids, team colours) on the match video and the radar
-// beside it, at one frame. Copies the video and the analyze folder into a
-// temporary media folder (nothing is written next to the inputs).
+// the overlay (boxes, ids, team colours; with --skeletons also the poses of
+// pose.csv) on the match video and the radar beside it, at one frame. Copies
+// the video and the analyze folder into a temporary media folder (nothing is
+// written next to the inputs).
+// With --zoom X,Y,W,H (video pixels) the picture is only that part of the
+// video, at three times the screen's resolution (far-side players are small).
 // usage: TOUCHLINE_BIN=build/src/touchline/exe/touchline \
-//   node web/test/screenshot_analysis.mjs VIDEO ANALYZE_DIR OUT.png [FRAME]
+//   node web/test/screenshot_analysis.mjs VIDEO ANALYZE_DIR OUT.png [FRAME] [--skeletons] [--zoom X,Y,W,H]
 import fs from 'node:fs';
 import path from 'node:path';
 import * as h from './helpers.mjs';
 
-const [video, analysis, outPng, frameArg] = process.argv.slice(2);
-if (!video || !analysis || !outPng) {
-  console.error('usage: node web/test/screenshot_analysis.mjs VIDEO ANALYZE_DIR OUT.png [FRAME]');
+const args = process.argv.slice(2);
+const skeletons = args.includes('--skeletons');
+const zoomAt = args.indexOf('--zoom');
+const zoom = zoomAt >= 0 ? (args[zoomAt + 1] || '').split(',').map(Number) : null;
+const positional = args.filter((a, i) => a !== '--skeletons' && (zoomAt < 0 || (i !== zoomAt && i !== zoomAt + 1)));
+const [video, analysis, outPng, frameArg] = positional;
+if (!video || !analysis || !outPng || (zoom && (zoom.length !== 4 || !zoom.every((v) => Number.isFinite(v)) || zoom[2] <= 0 || zoom[3] <= 0))) {
+  console.error('usage: node web/test/screenshot_analysis.mjs VIDEO ANALYZE_DIR OUT.png [FRAME] [--skeletons] [--zoom X,Y,W,H]');
   process.exit(2);
 }
-for (const [what, p] of [['video', video], ['analyze folder', path.join(analysis, 'tracks.csv')]]) {
+const required = [['video', video], ['analyze folder', path.join(analysis, 'tracks.csv')]];
+if (skeletons) required.push(['pose.csv (touchline analyze --pose)', path.join(analysis, 'pose.csv')]);
+for (const [what, p] of required) {
   if (!fs.existsSync(p)) {
     console.error(`error: ${what} not found: ${p}`);
     process.exit(1);
@@ -33,13 +43,29 @@ const server = await h.startServer({ db: path.join(dir, 'tags.db'), media, token
 const match = (await h.api(server, token, 'POST', '/api/matches', { name: stem, video_path: path.basename(video) })).json;
 const browser = await h.launchBrowser();
 try {
-  const { page } = await h.openUi(browser, server, token, 'analyst', { matchId: match.id });
+  const { page } = await h.openUi(browser, server, token, 'analyst', { matchId: match.id, deviceScaleFactor: zoom ? 3 : 1 });
   await page.setViewportSize({ width: 1400, height: 860 });
   await page.waitForFunction(() => window.touchline.overlay.analysis !== null);
+  if (skeletons) await page.check('#layers input[data-layer="skeletons"]');
   await h.seekToFrame(page, frame);
   await page.waitForFunction((f) => document.getElementById('overlay').dataset.frame === String(f), frame);
+  if (skeletons) {
+    await page.waitForFunction((f) => document.getElementById('overlay').dataset.poseFrame === String(f), frame);
+    console.log(`frame ${frame}: ${await page.evaluate(() => document.getElementById('overlay').dataset.poses)} poses drawn`);
+  }
   await page.waitForTimeout(500);
-  await page.screenshot({ path: outPng });
+  if (zoom) {
+    const [x, y, w, hgt] = zoom;
+    const clip = await page.evaluate(([zx, zy, zw, zh]) => {
+      const v = document.getElementById('video');
+      const r = v.getBoundingClientRect();
+      const s = r.width / v.videoWidth;
+      return { x: r.left + zx * s, y: r.top + zy * s, width: zw * s, height: zh * s };
+    }, [x, y, w, hgt]);
+    await page.screenshot({ path: outPng, clip });
+  } else {
+    await page.screenshot({ path: outPng });
+  }
   console.log(outPng, fs.statSync(outPng).size);
 } finally {
   await browser.close();

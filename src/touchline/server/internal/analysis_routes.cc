@@ -1,11 +1,12 @@
 // Routes over `touchline analyze` outputs for a match's video: the summary,
 // the frame clock (for frame-accurate stepping) and tracks.csv rows in a time
-// window (for the overlay and radar views).
+// window (for the overlay and radar views). pose.csv: pose_routes.cc.
 #include <algorithm>
 #include <map>
 
 #include <fmt/format.h>
 
+#include "touchline/server/internal/file_cache.h"
 #include "touchline/server/internal/http_util.h"
 #include "touchline/track/tracking_table.h"
 #include "touchline/util/file.h"
@@ -15,45 +16,27 @@ namespace {
 
 // tracks.csv grouped by frame, sorted by time; parsed once per file version.
 struct TrackingCache {
-  std::filesystem::path path;
-  std::filesystem::file_time_type mtime;
   std::vector<time_ms_t> frame_times_ms;
   std::vector<frame_index_t> frame_indices;
   std::vector<std::vector<TrackingRow>> rows_by_frame;
 };
 
-std::mutex& CacheMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
-std::map<std::filesystem::path, std::shared_ptr<const TrackingCache>>& Cache() {
-  static std::map<std::filesystem::path, std::shared_ptr<const TrackingCache>> cache;
+Result<TrackingCache> ParseTracking(const std::filesystem::path& path) {
+  TL_ASSIGN_OR_RETURN(auto rows, ReadTrackingCsv(path));
+  std::map<frame_index_t, std::vector<TrackingRow>> by_frame;
+  for (auto& row : rows) by_frame[row.frame].push_back(std::move(row));
+  TrackingCache cache;
+  for (auto& [frame, frame_rows] : by_frame) {
+    cache.frame_indices.push_back(frame);
+    cache.frame_times_ms.push_back(frame_rows.front().time_ms);
+    cache.rows_by_frame.push_back(std::move(frame_rows));
+  }
   return cache;
 }
 
 Result<std::shared_ptr<const TrackingCache>> LoadTracking(const std::filesystem::path& path) {
-  std::error_code ec;
-  const auto mtime = std::filesystem::last_write_time(path, ec);
-  if (ec) return NotFound(fmt::format("{}: cannot read", path.string()));
-  {
-    std::lock_guard lock(CacheMutex());
-    auto it = Cache().find(path);
-    if (it != Cache().end() && it->second->mtime == mtime) return it->second;
-  }
-  TL_ASSIGN_OR_RETURN(auto rows, ReadTrackingCsv(path));
-  std::map<frame_index_t, std::vector<TrackingRow>> by_frame;
-  for (auto& row : rows) by_frame[row.frame].push_back(std::move(row));
-  auto cache = std::make_shared<TrackingCache>();
-  cache->path = path;
-  cache->mtime = mtime;
-  for (auto& [frame, frame_rows] : by_frame) {
-    cache->frame_indices.push_back(frame);
-    cache->frame_times_ms.push_back(frame_rows.front().time_ms);
-    cache->rows_by_frame.push_back(std::move(frame_rows));
-  }
-  std::lock_guard lock(CacheMutex());
-  Cache()[path] = cache;
-  return std::shared_ptr<const TrackingCache>(cache);
+  static FileVersionCache<TrackingCache> cache;
+  return cache.Get(path, ParseTracking);
 }
 
 // Median frame interval: robust to the odd dropped frame, and exact for a
@@ -122,14 +105,15 @@ void RegisterAnalysisRoutes(httplib::Server& http, ServerState& state) {
              {"fps", match->fps_hint ? Json(*match->fps_hint) : Json(nullptr)},
              {"fps_source", match->fps_hint ? "match" : "none"},
              {"frame_times_ms", Json::array()}, {"frame_indices", Json::array()},
-             {"files", Json::object()}};
+             {"files", Json::object()}, {"has_pose", false}};
     const auto dir = FindAnalysisDir(state, *match);
     if (!dir) return ReplyJson(res, 200, out);
     out["available"] = true;
+    out["has_pose"] = HasPoseCsv(*dir);
     const std::string rel = dir->lexically_relative(state.options.media_dir).generic_string();
     out["dir"] = rel;
     std::error_code ec;
-    for (const char* name : {"tracks.csv", "summary.json", "annotated.mp4", "radar.mp4"}) {
+    for (const char* name : {"tracks.csv", "summary.json", "annotated.mp4", "radar.mp4", "pose.csv"}) {
       if (std::filesystem::is_regular_file(*dir / name, ec)) {
         out["files"][name] = "/media/" + UrlEncodePath(rel + "/" + name);
       }
@@ -184,6 +168,8 @@ void RegisterAnalysisRoutes(httplib::Server& http, ServerState& state) {
     }
     ReplyJson(res, 200, Json{{"match_id", match->id}, {"frames", frames}});
   });
+
+  RegisterPoseRoutes(http, state);
 }
 
 }  // namespace touchline::server::internal

@@ -58,6 +58,12 @@ void RegisterTagRoutes(httplib::Server& http, ServerState& state);
 void RegisterAnalysisRoutes(httplib::Server& http, ServerState& state);
 void RegisterSchemaRoutes(httplib::Server& http, ServerState& state);
 void RegisterReviewRoutes(httplib::Server& http, ServerState& state);
+// Called by RegisterAnalysisRoutes: pose.csv rows in a time window.
+void RegisterPoseRoutes(httplib::Server& http, ServerState& state);
+
+// Whether the analyze folder holds a pose.csv that this build can serve
+// (false in a build without the pose module, TOUCHLINE_POSE_ENABLED=OFF).
+bool HasPoseCsv(const std::filesystem::path& analysis_dir);
 
 // The match's video relative to the media folder, when it lies inside it and
 // exists; nullopt otherwise (then the UI has no video to show).
