@@ -1,12 +1,16 @@
 // `touchline analyze` (video in, tracking data, videos and summary out) and
 // `touchline eval pitch-tracking` (calibration kept through camera motion).
+#include <fmt/format.h>
+
+#include <csignal>
 #include <iostream>
 
-#include "touchline/exe/command.h"
 #include "touchline/detect/detector.h"
+#include "touchline/exe/command.h"
 #include "touchline/pipeline/analyze.h"
 #include "touchline/pipeline/pitch_tracking_eval.h"
 #include "touchline/util/file.h"
+#include "touchline/util/strings.h"
 
 namespace touchline::exe {
 namespace {
@@ -17,19 +21,22 @@ int RunEvalPitchTracking(const std::vector<std::string>& args) {
   std::vector<std::string> checks;
   bool json = false, no_refine = false;
   FlagParser parser(
-      "touchline eval pitch-tracking --video V --anchor-label L --anchor-frame N [--check LABEL ...] [--json]",
+      "touchline eval pitch-tracking --video V --anchor-label L --anchor-frame N [--check LABEL "
+      "...] [--json]",
       "Calibrates one frame from its keypoint label, propagates the calibration through the "
       "clip and reports alignment, forward-backward drift and error at other labelled frames.");
   parser.AddString("video", &video, "the clip", true);
   parser.AddString("anchor-label", &anchor, "pitch-keypoints label file of the anchor frame", true);
-  parser.AddInt("anchor-frame", &options.anchor_frame, "0-based video frame the anchor label shows", true);
+  parser.AddInt("anchor-frame", &options.anchor_frame, "0-based video frame the anchor label shows",
+                true);
   parser.AddStringList("check", &checks, "another label of the same clip to score (repeatable)");
   parser.AddBool("no-refine", &no_refine, "frame-to-frame motion only, no line re-anchoring");
   parser.AddString("frames-csv", &frames_csv, "also write per-frame alignment to this CSV");
   std::string save_calibration;
   parser.AddString("save-calibration", &save_calibration,
                    "write the propagated calibration of --save-frame to this calib.json");
-  parser.AddInt("save-frame", &options.save_frame, "frame whose calibration --save-calibration writes (default 0)");
+  parser.AddInt("save-frame", &options.save_frame,
+                "frame whose calibration --save-calibration writes (default 0)");
   parser.AddBool("json", &json, "print the report as JSON on stdout");
   int exit_code = kExitOk;
   if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
@@ -43,14 +50,46 @@ int RunEvalPitchTracking(const std::vector<std::string>& args) {
   if (!frames_csv.empty()) {
     std::string text = "frame,alignment,valid,refined,flow_inliers\n";
     for (const auto& f : report->per_frame) {
-      text += std::to_string(f.frame) + "," + (f.alignment ? std::to_string(*f.alignment) : "") + "," +
-              (f.valid ? "1" : "0") + "," + (f.refined ? "1" : "0") + "," +
+      text += std::to_string(f.frame) + "," + (f.alignment ? std::to_string(*f.alignment) : "") +
+              "," + (f.valid ? "1" : "0") + "," + (f.refined ? "1" : "0") + "," +
               std::to_string(f.flow_inliers) + "\n";
     }
     if (auto s = WriteFileAtomic(frames_csv, text); !s) return ReportError(s.error());
   }
   std::cout << report->ToJson(false).dump(json ? 2 : -1) << "\n";
   return kExitOk;
+}
+
+// "START:END" in seconds, 0 <= START < END.
+Result<std::pair<double, double>> ParseSecondsWindow(const std::string& text) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos)
+    return InvalidArgument(fmt::format("expected START:END in seconds, got '{}'", text));
+  const auto a = ParseDouble(text.substr(0, colon)), b = ParseDouble(text.substr(colon + 1));
+  if (!a || !b || !(*a >= 0) || !(*b > *a)) {
+    return InvalidArgument(
+        fmt::format("expected START:END in seconds with 0 <= START < END, got '{}'", text));
+  }
+  return std::pair{*a, *b};
+}
+
+// SIGINT/SIGTERM during analyze: the handler only records the signal; the
+// run reads it once per frame and finishes what it has (RunAnalyze). Each
+// handler fires once (SA_RESETHAND): a second Ctrl-C ends the process at
+// once, leaving the staging folder in --out.
+StopFlag g_analyze_stop{0};
+
+extern "C" void RequestAnalyzeStop(int signal_number) {
+  g_analyze_stop.store(signal_number, std::memory_order_relaxed);
+}
+
+void InstallAnalyzeStopHandlers() {
+  struct sigaction action = {};
+  action.sa_handler = RequestAnalyzeStop;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND | SA_RESTART;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
 }
 
 int RunAnalyzeCommand(const std::vector<std::string>& args) {
@@ -60,25 +99,52 @@ int RunAnalyzeCommand(const std::vector<std::string>& args) {
   bool no_videos = false, json = false, no_auto_calibration = false;
   FlagParser parser(
       "touchline analyze VIDEO --out DIR [--mode postmatch|realtime] [--calibration calib.json] "
-      "[--no-auto-calibration] [--model M] [--detections FILE] [--config FILE] [--max-frames N] [--size WxH] [--no-videos] [--json]",
+      "[--no-auto-calibration] [--model M] [--detections FILE] [--config FILE] [--max-frames N] "
+      "[--size WxH] [--no-videos] [--pose] [--overwrite] [--json]",
       "Video in, tracking data in pitch metres out: tracks.csv, MOTChallenge results, "
       "SoccerNet game-state JSON, annotated.mp4, radar.mp4 and summary.json in DIR.");
   parser.AddPositional("VIDEO", &video, "video file, image folder or stream URL");
   parser.AddString("out", &out, "output folder (created)", true);
-  parser.AddOptionalString("mode", &mode, "postmatch (default: all passes) or realtime (online only)");
-  parser.AddOptionalString("calibration", &calibration,
-                           "calib.json of the first frame (touchline calibrate); default: found from the pitch lines");
+  parser.AddOptionalString("mode", &mode,
+                           "postmatch (default: all passes) or realtime (online only)");
+  parser.AddOptionalString(
+      "calibration", &calibration,
+      "calib.json of the first frame (touchline calibrate); default: found from the pitch lines");
   parser.AddBool("no-auto-calibration", &no_auto_calibration,
-                 "never calibrate from the pitch lines (frames without a calibration get no pitch coordinates)");
-  parser.AddOptionalString("model", &model, "detector model (default: yolox-nano-coco from the model dir)");
+                 "never calibrate from the pitch lines (frames without a calibration get no pitch "
+                 "coordinates)");
+  parser.AddOptionalString("model", &model,
+                           "detector model (default: yolox-nano-coco from the model dir)");
   std::optional<std::string> detections;
-  parser.AddOptionalString("detections", &detections,
-                           "detections.jsonl (touchline detect) to use instead of running the detector");
-  parser.AddOptionalString("config", &config, "JSON file of options (doc/formats.md); flags override it");
-  parser.AddOptionalString("size", &size, "detector input WxH, multiples of 32 (default 960x544, realtime 640x352)");
+  parser.AddOptionalString(
+      "detections", &detections,
+      "detections.jsonl (touchline detect) to use instead of running the detector");
+  parser.AddOptionalString("config", &config,
+                           "JSON file of options (doc/formats.md); flags override it");
+  parser.AddOptionalString(
+      "size", &size, "detector input WxH, multiples of 32 (default 960x544, realtime 640x352)");
   parser.AddInt64("max-frames", &max_frames, "stop after N frames (default: all)");
   parser.AddBool("no-videos", &no_videos, "do not write annotated.mp4 and radar.mp4");
   parser.AddBool("json", &json, "print summary.json on stdout");
+  bool overwrite = false;
+  parser.AddBool("overwrite", &overwrite,
+                 "replace the outputs of an earlier run in DIR (only those files)");
+  bool pose = false, pose_flip = false;
+  std::optional<std::string> pose_model, fatigue_early, fatigue_late;
+  parser.AddBool("pose", &pose,
+                 "post-match pose pass: pose.csv, biomechanics.csv, skeletons on annotated.mp4 "
+                 "(~20 ms per person)");
+  parser.AddOptionalString(
+      "pose-model", &pose_model,
+      "heatmap pose model ONNX (default: ultralight-simplepose from the model dir)");
+  parser.AddBool("pose-flip", &pose_flip,
+                 "pose flip test: also run the mirrored crop (twice the time)");
+  parser.AddOptionalString(
+      "fatigue-early-s", &fatigue_early,
+      "early window START:END (s of video) of the fatigue index (default: first sixth)");
+  parser.AddOptionalString(
+      "fatigue-late-s", &fatigue_late,
+      "late window START:END (s of video) of the fatigue index (default: last sixth)");
   int exit_code = kExitOk;
   if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
   AnalyzeOptions options;
@@ -110,13 +176,40 @@ int RunAnalyzeCommand(const std::vector<std::string>& args) {
   if (max_frames >= 0) options.max_frames = max_frames;
   if (no_videos) options.write_videos = false;
   if (no_auto_calibration) options.auto_calibration = false;
-  auto summary = RunAnalyze(options);
+  if (pose) options.pose = true;
+  if (pose_model) options.pose_stage.pose.model_path = *pose_model;
+  if (pose_flip) options.pose_stage.pose.flip_test = true;
+  for (auto [text, window, name] :
+       {std::tuple{&fatigue_early, &options.pose_stage.biomechanics.fatigue.early_s,
+                   "--fatigue-early-s"},
+        std::tuple{&fatigue_late, &options.pose_stage.biomechanics.fatigue.late_s,
+                   "--fatigue-late-s"}}) {
+    if (!*text) continue;
+    auto w = ParseSecondsWindow(**text);
+    if (!w) {
+      std::cerr << "error: " << name << ": " << w.error().message << "\n";
+      return kExitUsage;
+    }
+    *window = *w;
+  }
+  options.overwrite = overwrite;
+  InstallAnalyzeStopHandlers();
+  auto summary = RunAnalyze(options, &g_analyze_stop);
   if (!summary) return ReportError(summary.error());
   if (json) std::cout << summary->json.dump(2) << "\n";
+  if (summary->outcome.status == RunStatus::kInterrupted) {
+    std::cerr << "touchline analyze: " << summary->outcome.reason << " at frame "
+              << summary->outcome.frame.value_or(summary->frames) << "; the outputs so far are in "
+              << out << " (summary.json says \"interrupted\")\n";
+    // The shell convention for a process ended by a signal: 128 + its number.
+    const int signal_number = g_analyze_stop.load();
+    return signal_number > 0 && signal_number < 64 ? 128 + signal_number : kExitError;
+  }
   return kExitOk;
 }
 
-TL_REGISTER_COMMAND("analyze", "video to tracking data, annotated and radar videos, summary", RunAnalyzeCommand);
+TL_REGISTER_COMMAND("analyze", "video to tracking data, annotated and radar videos, summary",
+                    RunAnalyzeCommand);
 
 TL_REGISTER_SUBCOMMAND("eval", "pitch-tracking",
                        "propagate a keypoint calibration through a clip and measure drift",

@@ -16,7 +16,9 @@
 #include "touchline/detect/detections_file.h"
 #include "touchline/detect/detector.h"
 #include "touchline/pipeline/outputs.h"
+#include "touchline/pipeline/pose_stage.h"
 #include "touchline/pipeline/post_process.h"
+#include "touchline/pipeline/run_folder.h"
 #include "touchline/render/render.h"
 #include "touchline/team/team_classifier.h"
 #include "touchline/team/team_voter.h"
@@ -199,7 +201,9 @@ class VideoRenderer {
   }
   void SetStyle(const RenderStyle& style) { style_ = style; }
   void Reset() { trails_.clear(); }
-  Status Write(const cv::Mat& image, const FrameRecord& record, const std::vector<TrackingRow>& rows) {
+  // `poses`: the frame's poses (post-match --pose), drawn over the boxes.
+  Status Write(const cv::Mat& image, const FrameRecord& record, const std::vector<TrackingRow>& rows,
+               const std::vector<const PoseKeypoints*>& poses = {}) {
     std::vector<RenderObject> objects;
     for (const auto& r : rows) {
       auto& trail = trails_[r.track_id];
@@ -234,6 +238,17 @@ class VideoRenderer {
       }
     }
     DrawAnnotations(annotated, objects, style_);
+    for (const PoseKeypoints* pose : poses) {
+      std::optional<int> team;
+      Role role = Role::kPlayer;
+      for (const auto& r : rows) {
+        if (r.track_id == pose->track_id) {
+          team = TeamIndexFromLetter(r.team);
+          role = r.role;
+        }
+      }
+      DrawSkeleton(annotated, *pose, style_.ColorOf(role, team));
+    }
     cv::putText(annotated, fmt::format("frame {}  {:.0f} ms{}", record.frame, record.time_ms,
                                        record.calibrated ? "" : "  (no calibration)"),
                 {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
@@ -294,9 +309,10 @@ OrderedJson TeamsJson(const std::optional<TeamModel>& model, const std::map<trac
   return teams;
 }
 
-}  // namespace
-
-Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o) {
+// The passes of one run, writing into o.out_dir (RunAnalyze's staging
+// folder). `summary` is filled as the run goes, so that a run that fails
+// can still say how far it got.
+Status RunPasses(AnalyzeOptions o, const StopFlag* stop, AnalyzeSummary& summary) {
   o.ApplyModeDefaults();
   TL_RETURN_IF_ERROR(o.Validate());
   const bool realtime = o.mode == AnalyzeMode::kRealTime;
@@ -366,7 +382,6 @@ Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o) {
   stats_options.sprint_min_duration_s = o.sprint_min_duration_s;
   std::map<track_id_t, PlayerStats> players;
 
-  AnalyzeSummary summary;
   StageClock clock(&summary.stage_ms);
   LatencyHistogram latency;
   std::ofstream frames_out(dir / "frames.csv", std::ios::out | std::ios::trunc);
@@ -386,6 +401,7 @@ Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o) {
   }
   VideoRenderer renderer(o, pitch);
   bool renderer_open = false;
+  std::optional<PoseStageResult> pose_result;  // Post-match --pose only.
   int lost_calibration_frames = 0;
   // Frames since the last try to calibrate from lines; -1 = never tried.
   int frames_since_auto_calibration = -1;
@@ -395,8 +411,10 @@ Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o) {
                                                 : info.frame_count);
 
   while (o.max_frames == 0 || summary.frames < o.max_frames) {
+    if (CheckStop(stop, "analysis", summary.frames, &summary.outcome)) break;
     clock.Start();
     TL_ASSIGN_OR_RETURN(auto next, source->Next());
+    summary.decode = source->Report();
     clock.Stop("decode");
     if (!next) break;
     const Frame& frame = *next;
@@ -661,9 +679,15 @@ Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o) {
     progress.Update(summary.frames);
   }
   progress.Finish();
+  // Later passes read the file again: its problems were reported once.
+  source_options.log_warnings = false;
   frames_out.close();
   if (!frames_out) return IoError(fmt::format("writing '{}' failed", (dir / "frames.csv").string()));
-  if (summary.frames == 0) return FailedPrecondition(fmt::format("'{}' has no frames", o.video));
+  if (summary.frames == 0) {
+    return FailedPrecondition(summary.outcome.status == RunStatus::kInterrupted
+                                  ? std::string("interrupted before the first frame")
+                                  : fmt::format("'{}' has no frames", o.video));
+  }
 
   if (realtime) {
     TL_RETURN_IF_ERROR(writer->Close());
@@ -682,6 +706,15 @@ Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o) {
     players = std::move(post.players);
     LogInfo("post-match: {} fragments, {} linked, {} rows interpolated", post.fragments, post.links,
             post.interpolated);
+    if (o.pose) {
+      clock.Start();
+      PoseStageOptions pose_options = o.pose_stage;
+      pose_options.biomechanics.pitch_length_m = pitch.length_m();
+      pose_options.biomechanics.pitch_width_m = pitch.width_m();
+      TL_ASSIGN_OR_RETURN(auto pose_run, RunPoseStage(o.video, dir, pose_options));
+      pose_result.emplace(std::move(pose_run));
+      clock.Stop("pose");
+    }
     if (o.write_videos) {
       // Pass 3: decode again and draw the refined rows.
       clock.Start();
@@ -691,6 +724,7 @@ Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o) {
       Progress render_progress("render", summary.frames);
       long long n = 0;
       while (true) {
+        if (CheckStop(stop, "rendering", n, &summary.outcome)) break;
         TL_ASSIGN_OR_RETURN(auto rows, reader.Next());
         if (!rows) break;
         TL_ASSIGN_OR_RETURN(auto frame, again->Next());
@@ -700,7 +734,13 @@ Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o) {
           renderer_open = true;
         }
         if (rows->first.cut) renderer.Reset();
-        TL_RETURN_IF_ERROR(renderer.Write(frame->image, rows->first, rows->second));
+        std::vector<const PoseKeypoints*> frame_poses;
+        if (pose_result) {
+          if (auto it = pose_result->by_frame.find(rows->first.frame); it != pose_result->by_frame.end()) {
+            for (size_t i : it->second) frame_poses.push_back(&pose_result->poses[i]);
+          }
+        }
+        TL_RETURN_IF_ERROR(renderer.Write(frame->image, rows->first, rows->second, frame_poses));
         render_progress.Update(++n);
       }
       render_progress.Finish();
@@ -720,9 +760,11 @@ Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o) {
   OrderedJson j;
   j["video"] = o.video;
   j["mode"] = std::string(ToString(o.mode));
+  WriteRunOutcome(summary.outcome, &j);
   j["model"] = o.model;
   j["input_size_px"] = {o.input_width_px, o.input_height_px};
   j["frames"] = summary.frames;
+  WriteDecodeReport(summary.decode, &j);
   j["duration_s"] = summary.duration_s;
   j["wall_s"] = summary.wall_s;
   j["fps_processed"] = summary.fps_processed;
@@ -757,9 +799,57 @@ Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o) {
   }
   j["players"] = players_json;
   j["teams"] = TeamsJson(team_model, players);
+  j["pose"] = pose_result ? PoseSummaryJson(*pose_result) : OrderedJson();
   summary.json = j;
   TL_RETURN_IF_ERROR(WriteFileAtomic(dir / "summary.json", j.dump(2) + "\n"));
-  return summary;
+  return OkStatus();
+}
+
+// summary.json of a run that failed after its first frame: what ran, how it
+// ended and how far it got (the other keys need the passes it did not end).
+OrderedJson FailedSummaryJson(const AnalyzeOptions& o, const AnalyzeSummary& summary) {
+  OrderedJson j;
+  j["video"] = o.video;
+  j["mode"] = std::string(ToString(o.mode));
+  WriteRunOutcome(summary.outcome, &j);
+  j["frames"] = summary.frames;
+  WriteDecodeReport(summary.decode, &j);
+  return j;
+}
+
+}  // namespace
+
+Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o, const StopFlag* stop) {
+  o.ApplyModeDefaults();
+  TL_RETURN_IF_ERROR(o.Validate());
+  TL_ASSIGN_OR_RETURN(RunFolder folder, RunFolder::Open(o.out_dir, o.overwrite));
+  o.out_dir = folder.staging_dir().string();
+  AnalyzeSummary summary;
+  const Status run = RunPasses(o, stop, summary);
+  if (run) {
+    TL_RETURN_IF_ERROR(folder.Publish());
+    return summary;
+  }
+  if (summary.frames == 0) {
+    // Nothing processed (missing video, bad calibration, ...): nothing to
+    // keep, and the folder stays as it was.
+    folder.Discard();
+    return std::unexpected(run.error());
+  }
+  summary.outcome.status = RunStatus::kFailed;
+  summary.outcome.reason = run.error().ToString();
+  if (!summary.outcome.frame) summary.outcome.frame = summary.frames;
+  summary.json = FailedSummaryJson(o, summary);
+  Error error = run.error();
+  auto saved = WriteFileAtomic(folder.staging_dir() / "summary.json", summary.json.dump(2) + "\n");
+  if (saved) saved = folder.Publish();
+  if (saved) {
+    error.message += fmt::format(" (the outputs so far are in '{}', summary.json says \"failed\")",
+                                 folder.out_dir().string());
+  } else {
+    error.message += fmt::format(" (and saving the outputs so far failed: {})", saved.error().message);
+  }
+  return std::unexpected(error);
 }
 
 }  // namespace touchline

@@ -62,6 +62,12 @@ Status AnalyzeOptions::Validate() const {
   TL_RETURN_IF_ERROR(camera_motion.Validate());
   TL_RETURN_IF_ERROR(pitch_tracker.Validate());
   TL_RETURN_IF_ERROR(shot_cut.Validate());
+  if (pose) {
+    if (mode == AnalyzeMode::kRealTime) {
+      return InvalidArgument("analyze: --pose runs in post-match mode only (real time has no time budget for it)");
+    }
+    TL_RETURN_IF_ERROR(pose_stage.Validate());
+  }
   if (auto_calibration_interval_frames < 1) {
     return InvalidArgument("analyze: auto_calibration_interval_frames must be >= 1");
   }
@@ -185,6 +191,28 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
       {"min_fov_deg", Number(&o->line_calibration.min_fov_deg)},
       {"max_fov_deg", Number(&o->line_calibration.max_fov_deg)},
   };
+  auto window = [](std::optional<std::pair<double, double>>* out) -> Setter {
+    return [out](const Json& v, const std::string& where) -> Status {
+      if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
+        return InvalidArgument(where + ": expected [start_s, end_s]");
+      }
+      *out = std::pair{v[0].get<double>(), v[1].get<double>()};
+      return OkStatus();
+    };
+  };
+  std::map<std::string, Setter> pose = {
+      {"model", Text(&o->pose_stage.pose.model_path)},
+      {"flip_test", Boolean(&o->pose_stage.pose.flip_test)},
+      {"min_box_height_px", Number(&o->pose_stage.pose.min_box_height_px)},
+      {"reliable_min_height_px", Number(&o->pose_stage.pose.reliable_min_height_px)},
+      {"box_padding", Number(&o->pose_stage.pose.box_padding)},
+      {"include_referees", Boolean(&o->pose_stage.include_referees)},
+      {"smoothing_min_cutoff_hz", Number(&o->pose_stage.smoothing.min_cutoff_hz)},
+      {"smoothing_beta", Number(&o->pose_stage.smoothing.beta)},
+      {"min_keypoint_score", Number(&o->pose_stage.biomechanics.angles.min_keypoint_score)},
+      {"fatigue_early_s", window(&o->pose_stage.biomechanics.fatigue.early_s)},
+      {"fatigue_late_s", window(&o->pose_stage.biomechanics.fatigue.late_s)},
+  };
   auto group = [&](std::map<std::string, Setter>* setters) -> Setter {
     return [setters](const Json& v, const std::string& where) { return ApplyObject(v, where, *setters); };
   };
@@ -218,6 +246,8 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
       {"sprint_speed_mps", Number(&o->sprint_speed_mps)},
       {"sprint_min_duration_s", Number(&o->sprint_min_duration_s)},
       {"trail_ms", Number(&o->trail_ms)},
+      {"pose", Boolean(&o->pose)},
+      {"pose_options", group(&pose)},
       {"detector", group(&detector)},
       {"team", group(&team)},
       {"tracker", group(&tracker)},

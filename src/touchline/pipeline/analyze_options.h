@@ -10,6 +10,7 @@
 #include "touchline/calib/line_calibration.h"
 #include "touchline/calib/pitch_tracker.h"
 #include "touchline/detect/detector.h"
+#include "touchline/pipeline/pose_stage.h"
 #include "touchline/team/team_classifier.h"
 #include "touchline/team/team_voter.h"
 #include "touchline/team/torso_color.h"
@@ -35,6 +36,10 @@ struct AnalyzeOptions {
 
   std::string video;         // Input: file, folder or stream (video/frame_source.h).
   std::string out_dir;       // Output folder (created).
+  // Replace the outputs of an earlier run in out_dir (and only those files);
+  // without it such a folder is refused (pipeline/run_folder.h). Not a config
+  // file key: replacing results is decided on the command line.
+  bool overwrite = false;
   AnalyzeMode mode = AnalyzeMode::kPostMatch;
   // calib.json (`touchline calibrate`) for the first frame; empty = find the
   // calibration from the pitch lines (auto_calibration below).
@@ -102,6 +107,15 @@ struct AnalyzeOptions {
   double sprint_min_duration_s = 1.0;
   // Annotated frames: foot-point trail length (ms).
   double trail_ms = 1000.0;
+  // Post-match pose pass (pipeline/pose_stage.h): pose.csv, biomechanics.csv,
+  // skeletons on annotated.mp4, a "pose" object in summary.json. Off by
+  // default: the shared model costs ~20 ms per person on 2 cores, i.e. 0.2-
+  // 0.4 s per frame of a wide shot with 10-20 people, more than detection
+  // and tracking together, and most broadcast players are below the ~100 px
+  // a pose needs (the chapter; such poses are marked unreliable). Real-time
+  // mode refuses it (the chapter: real-time pipelines skip pose).
+  bool pose = false;
+  PoseStageOptions pose_stage;
 
   // Fills model and input size from the mode where not set.
   void ApplyModeDefaults();

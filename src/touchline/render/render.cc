@@ -162,3 +162,37 @@ void DrawPitchOverlay(cv::Mat& frame, const PitchModel& pitch, const Homography&
 }
 
 }  // namespace touchline
+
+namespace touchline {
+
+void DrawSkeleton(cv::Mat& frame, const PoseKeypoints& pose, const cv::Scalar& bgr, double min_score) {
+  auto pt = [&](int k) {
+    const Keypoint& kp = pose.keypoints[static_cast<size_t>(k)];
+    // Keypoints are continuous pixel coordinates (centres at +0.5); OpenCV
+    // draws at pixel indices.
+    return cv::Point2d(kp.x_px - 0.5, kp.y_px - 0.5);
+  };
+  auto seen = [&](int k) { return pose.keypoints[static_cast<size_t>(k)].score >= min_score; };
+  const int thickness = pose.reliable ? 2 : 1;
+  for (const auto& [a, b] : CocoSkeleton()) {
+    if (!seen(a) || !seen(b)) continue;
+    if (pose.reliable) {
+      cv::line(frame, pt(a), pt(b), bgr, thickness, cv::LINE_AA);
+    } else {
+      // Dotted: every other 3 px stretch of the limb.
+      const cv::Point2d pa = pt(a), pb = pt(b);
+      const double len = cv::norm(pb - pa);
+      const int steps = std::max(1, static_cast<int>(len / 3));
+      for (int i = 0; i < steps; i += 2) {
+        const cv::Point2d p0 = pa + (pb - pa) * (static_cast<double>(i) / steps);
+        const cv::Point2d p1 = pa + (pb - pa) * (std::min(i + 1.0, static_cast<double>(steps)) / steps);
+        cv::line(frame, p0, p1, bgr, 1, cv::LINE_AA);
+      }
+    }
+  }
+  for (int k = 0; k < kNumCocoKeypoints; ++k) {
+    if (seen(k)) cv::circle(frame, pt(k), pose.reliable ? 2 : 1, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
+  }
+}
+
+}  // namespace touchline

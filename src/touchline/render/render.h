@@ -14,6 +14,7 @@
 #include "touchline/geometry/homography.h"
 #include "touchline/geometry/pitch_model.h"
 #include "touchline/math/box.h"
+#include "touchline/pose/keypoints.h"
 #include "touchline/util/ids.h"
 #include "touchline/util/status.h"
 
@@ -75,6 +76,11 @@ struct AnnotateOptions {
 // Draws boxes (team colours), ids, the ball marker and trails onto `frame`.
 void DrawAnnotations(cv::Mat& frame, const std::vector<RenderObject>& objects,
                      const RenderStyle& style, const AnnotateOptions& options = {});
+
+// Draws a pose's limbs (the COCO skeleton) and joints where both ends score
+// at least min_score: solid lines for reliable poses, thin dotted ones for
+// poses of people below the reliable height (doc/biomechanics.md).
+void DrawSkeleton(cv::Mat& frame, const PoseKeypoints& pose, const cv::Scalar& bgr, double min_score = 0.3);
 
 // Draws the pitch markings projected through `homography` onto `frame`
 // (segments whose ends fall behind the camera are skipped).
