@@ -1,9 +1,9 @@
 // Tests of the time-series parts: pose.csv, One Euro smoothing, stride
 // frequency, per-player summaries, the fatigue index and kicks.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "touchline/pose/player_biomechanics.h"
 #include "touchline/pose/pose_smoothing.h"
@@ -19,7 +19,8 @@ constexpr double kPi = std::numbers::pi;
 // A running player seen side-on: box 120 px tall moving right at 100 px/s,
 // legs swinging at `stride_hz`, trunk leaning `lean_deg` forwards, arms
 // swinging +-`arm_deg` about the trunk.
-PoseKeypoints Runner(double t_ms, double stride_hz, double lean_deg, double arm_deg, track_id_t id = 1) {
+PoseKeypoints Runner(double t_ms, double stride_hz, double lean_deg, double arm_deg,
+                     track_id_t id = 1) {
   PoseKeypoints p;
   p.frame = static_cast<frame_index_t>(std::lround(t_ms / 40));
   p.time_ms = t_ms;
@@ -105,6 +106,17 @@ TEST(PoseCsv, InvalidInput) {
   EXPECT_FALSE(ParsePoseCsv(header + nan_row));
   EXPECT_FALSE(ParsePoseCsv(header + "-1" + row.substr(row.find(','))));
   EXPECT_FALSE(ReadPoseCsv("/nonexistent/pose.csv"));
+  // A position that is not finite.
+  std::string inf_row = row;
+  const size_t nose_x = [&] {
+    size_t pos = 0;
+    for (int i = 0; i < 9; ++i) pos = inf_row.find(',', pos) + 1;
+    return pos;
+  }();
+  inf_row.replace(nose_x, inf_row.find(',', nose_x) - nose_x, "inf");
+  auto inf = ParsePoseCsv(header + inf_row, "pose.csv");
+  ASSERT_FALSE(inf);
+  EXPECT_NE(inf.error().message.find("nose"), std::string::npos) << inf.error().message;
 }
 
 TEST(SmoothPoseTrack, RemovesJitterAndKeepsTheMotion) {
@@ -241,8 +253,10 @@ TEST(AnalyzeBiomechanics, RunnerSummaryAndFatigue) {
   bad.fatigue.early_s = {{10, 5}};
   EXPECT_FALSE(AnalyzeBiomechanics(poses, rows, {}, bad));
   // A file row per sample.
-  const std::string header = FormatBiomechanicsCsvHeader(), line = FormatBiomechanicsCsvRow(report->samples[0]);
-  EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(line.begin(), line.end(), ','));
+  const std::string header = FormatBiomechanicsCsvHeader(),
+                    line = FormatBiomechanicsCsvRow(report->samples[0]);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','),
+            std::count(line.begin(), line.end(), ','));
 }
 
 TEST(AnalyzeBiomechanics, KickAtABallSpeedPeakNearTheFoot) {

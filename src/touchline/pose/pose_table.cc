@@ -83,6 +83,10 @@ Result<std::vector<PoseKeypoints>> ParsePoseCsv(std::string_view text, std::stri
       TL_ASSIGN_OR_RETURN(kp.x_px, table.GetDouble(row, col[base]));
       TL_ASSIGN_OR_RETURN(kp.y_px, table.GetDouble(row, col[base + 1]));
       TL_ASSIGN_OR_RETURN(kp.score, table.GetDouble(row, col[base + 2]));
+      if (!std::isfinite(kp.x_px) || !std::isfinite(kp.y_px)) {
+        return ParseError(fmt::format("{}: keypoint '{}' has a non-finite position",
+                                      table.Where(row), ToString(static_cast<CocoKeypoint>(k))));
+      }
       if (!(kp.score >= 0 && kp.score <= 1)) {
         return ParseError(fmt::format("{}: column '{}': score {} is outside [0, 1]",
                                       table.Where(row), PoseCsvColumns()[base + 2], kp.score));
