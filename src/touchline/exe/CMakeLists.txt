@@ -7,5 +7,5 @@ touchline_add_executable(NAME touchline
   DEPS ${TOUCHLINE_ALL_LIBS})
 target_include_directories(touchline PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
-touchline_add_test(NAME exe SOURCES cli_test.cc DEPS touchline::util)
+touchline_add_test(NAME exe SOURCES cli_test.cc analyze_cli_test.cc DEPS touchline::util)
 add_dependencies(touchline_exe_test touchline)

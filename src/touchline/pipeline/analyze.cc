@@ -323,6 +323,14 @@ Status RunPasses(AnalyzeOptions o, const StopFlag* stop, AnalyzeSummary& summary
   source_options.uri = o.video;
   TL_ASSIGN_OR_RETURN(auto source, FrameSource::Create(source_options));
   const VideoInfo info = source->Info();
+  // Smaller frames show no player worth tracking, and the image stages
+  // work on shrunk copies (camera motion, shot cuts) that would be empty.
+  constexpr int kMinFrameSidePx = 32;
+  if (info.width_px < kMinFrameSidePx || info.height_px < kMinFrameSidePx) {
+    return Unsupported(fmt::format("{}: frames are {}x{} px; analyze needs at least {}x{}", o.video,
+                                   info.width_px, info.height_px, kMinFrameSidePx,
+                                   kMinFrameSidePx));
+  }
 
   PitchModel pitch = DefaultPitchModel();
   std::optional<Homography> given;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "touchline/pipeline/analyze_options.h"
+#include "touchline/pipeline/run_status.h"
 #include "touchline/util/json.h"
 #include "touchline/util/status.h"
 
@@ -31,10 +32,19 @@ struct AnalyzeSummary {
   std::map<std::string, double> stage_ms;  // Total milliseconds per stage.
   std::optional<double> latency_p50_ms;    // Real-time mode: per-frame latency.
   std::optional<double> latency_p99_ms;
+  // Complete, or interrupted (by `stop`) with the reason and frame; a failed
+  // run returns its error instead (its summary.json says "failed").
+  RunOutcome outcome;
+  DecodeReport decode;          // Timestamp repairs, decode errors, truncation of the input.
   OrderedJson json;             // The whole summary.json.
 };
 
-// Runs the pipeline; the error names the file, field or frame that failed.
-Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions options);
+// Runs the pipeline into options.out_dir through a staging folder
+// (run_folder.h). `stop` (may be null) is read once per frame: when set, the
+// run finishes what it has (rows so far, post-processing, summary.json with
+// "status": "interrupted") and returns that summary. On an error after the
+// first frame the outputs so far are still moved into out_dir with a
+// summary.json saying "failed"; the error names the file, field or frame.
+Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions options, const StopFlag* stop = nullptr);
 
 }  // namespace touchline
