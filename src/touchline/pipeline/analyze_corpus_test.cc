@@ -6,6 +6,7 @@
 // file (two fixed boxes a frame), so no detector runs.
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <set>
 #include <string>
 #include <vector>
@@ -111,6 +112,9 @@ struct CorpusCase {
   bool truncated;
   bool videos = false;  // Also run the render pass (it decodes the file again).
 };
+
+// Test names and failure messages show the file, not the struct's bytes.
+void PrintTo(const CorpusCase& c, std::ostream* os) { *os << c.file; }
 
 class AnalyzeCorpusCase : public ::testing::TestWithParam<CorpusCase> {};
 
