@@ -1,9 +1,11 @@
 cmake_minimum_required(VERSION 3.25)
 project(touchline VERSION 0.1.0 LANGUAGES CXX)
 
-# Options for optional heavy parts (STYLE: TOUCHLINE_<PART>_ENABLED).
+# Options for optional heavy parts (STYLE: TOUCHLINE_<PART>_ENABLED). Pose
+# has no option: it needs nothing beyond OpenCV DNN, which detection needs
+# anyway, and an option would only scatter #ifdefs through render, pipeline,
+# server and exe; `analyze --pose` is what keeps its cost optional.
 option(TOUCHLINE_SERVER_ENABLED "Build the HTTP server and web UI host" ON)
-option(TOUCHLINE_POSE_ENABLED "Build the pose module" ON)
 option(TOUCHLINE_BUILD_TESTS "Build unit tests" ON)
 option(TOUCHLINE_BUILD_BENCH "Build benchmarks" ON)
 option(TOUCHLINE_SANITIZE "Build with -fsanitize=address,undefined" OFF)

@@ -501,34 +501,40 @@ namespace {
 std::string Opt(const std::optional<double>& v, int decimals) {
   return v && std::isfinite(*v) ? fmt::format("{:.{}f}", *v, decimals) : "";
 }
-std::string OptM(const std::optional<Measure>& m, int decimals) {
-  return m ? fmt::format("{:.{}f}", m->value, decimals) : "";
-}
 }  // namespace
 
 std::string FormatBiomechanicsCsvHeader() {
   return "frame,time_ms,track_id,role,team,reliable,body_facing_deg,body_facing_confidence,head_"
          "facing_deg,"
-         "head_facing_confidence,shoulder_line_deg,trunk_lean_deg,knee_flexion_left_deg,knee_"
-         "flexion_right_deg,"
-         "knee_velocity_left_dps,knee_velocity_right_dps,arm_angle_left_deg,arm_angle_right_deg,"
-         "ankle_separation_x,ankle_separation_y\n";
+         "head_facing_confidence,shoulder_line_deg,shoulder_line_confidence,trunk_lean_deg,trunk_"
+         "lean_confidence,"
+         "knee_flexion_left_deg,knee_flexion_left_confidence,knee_flexion_right_deg,knee_flexion_"
+         "right_confidence,"
+         "knee_velocity_left_dps,knee_velocity_right_dps,arm_angle_left_deg,arm_angle_left_"
+         "confidence,"
+         "arm_angle_right_deg,arm_angle_right_confidence,ankle_separation_x,ankle_separation_y,"
+         "ankle_separation_confidence\n";
 }
 
 std::string FormatBiomechanicsCsvRow(const BiomechanicsSample& s) {
   const auto& a = s.angles;
-  return fmt::format("{},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.frame,
-                     s.time_ms, s.track_id, ToString(s.role), s.team, s.reliable ? 1 : 0,
-                     s.body_facing ? fmt::format("{:.1f}", s.body_facing->heading_deg) : "",
-                     s.body_facing ? fmt::format("{:.3f}", s.body_facing->confidence) : "",
-                     s.head_facing ? fmt::format("{:.1f}", s.head_facing->heading_deg) : "",
-                     s.head_facing ? fmt::format("{:.3f}", s.head_facing->confidence) : "",
-                     OptM(a.shoulder_line_deg, 1), OptM(a.trunk_lean_deg, 1),
-                     OptM(a.knee_flexion_left_deg, 1), OptM(a.knee_flexion_right_deg, 1),
-                     Opt(s.knee_velocity_left_dps, 1), Opt(s.knee_velocity_right_dps, 1),
-                     OptM(a.arm_angle_left_deg, 1), OptM(a.arm_angle_right_deg, 1),
-                     a.ankle_separation ? fmt::format("{:.4f}", a.ankle_separation->x) : "",
-                     a.ankle_separation ? fmt::format("{:.4f}", a.ankle_separation->y) : "");
+  auto heading = [](const std::optional<PitchHeading>& h) {
+    return h ? fmt::format("{:.1f},{:.3f}", h->heading_deg, h->confidence) : std::string(",");
+  };
+  auto measure = [](const std::optional<Measure>& m) {
+    return m ? fmt::format("{:.1f},{:.3f}", m->value, m->confidence) : std::string(",");
+  };
+  const std::string ankles = a.ankle_separation
+                                 ? fmt::format("{:.4f},{:.4f},{:.3f}", a.ankle_separation->x,
+                                               a.ankle_separation->y, a.ankle_confidence)
+                                 : std::string(",,");
+  return fmt::format("{},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.frame, s.time_ms,
+                     s.track_id, ToString(s.role), s.team, s.reliable ? 1 : 0,
+                     heading(s.body_facing), heading(s.head_facing), measure(a.shoulder_line_deg),
+                     measure(a.trunk_lean_deg), measure(a.knee_flexion_left_deg),
+                     measure(a.knee_flexion_right_deg), Opt(s.knee_velocity_left_dps, 1),
+                     Opt(s.knee_velocity_right_dps, 1), measure(a.arm_angle_left_deg),
+                     measure(a.arm_angle_right_deg), ankles);
 }
 
 }  // namespace touchline

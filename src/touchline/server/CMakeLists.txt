@@ -8,12 +8,6 @@ pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 touchline_add_module(NAME server
   MODULES util math geometry track pose tagging metrics io render pipeline
   EXTERNAL PkgConfig::CPP_HTTPLIB Threads::Threads)
-# The pose route (internal/pose_routes.cc) reads pose.csv with the pose
-# module; a build without it (TOUCHLINE_POSE_ENABLED=OFF) answers 501 there.
-# PUBLIC so that the server tests know which of the two to expect.
-if(TARGET touchline_pose)
-  target_compile_definitions(touchline_server PUBLIC TOUCHLINE_HAS_POSE=1)
-endif()
 # Where `touchline serve` finds the front end when --web is not given.
 target_compile_definitions(touchline_server PRIVATE
   TOUCHLINE_DEFAULT_WEB_DIR="${PROJECT_SOURCE_DIR}/web")

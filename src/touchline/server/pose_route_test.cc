@@ -7,13 +7,10 @@
 #include <algorithm>
 #include <fstream>
 
+#include "touchline/pose/pose_table.h"
 #include "touchline/server/api_server.h"
 #include "touchline/testing/test_data.h"
 #include "touchline/util/json.h"
-
-#if TOUCHLINE_HAS_POSE
-#include "touchline/pose/pose_table.h"
-#endif
 
 namespace touchline::server {
 namespace {
@@ -84,8 +81,6 @@ std::string ErrorOf(const httplib::Result& res) {
   return body.contains("error") ? body["error"].get<std::string>()
                                 : "(no error field: " + res->body + ")";
 }
-
-#if TOUCHLINE_HAS_POSE
 
 // Keypoint k of a pose at (x0, y0): values exact at pose.csv's 2 (position)
 // and 4 (score) decimals, so they come back unchanged.
@@ -261,21 +256,6 @@ TEST(PoseRoute, InvalidInput) {
   }
   EXPECT_EQ(t.Get(t.PoseUrl("?from_ms=0&to_ms=60000"))->status, 200);
 }
-
-#else  // A build without the pose module (TOUCHLINE_POSE_ENABLED=OFF).
-
-TEST(PoseRoute, NotBuiltWithoutPoseModule) {
-  PoseServer t;
-  ASSERT_TRUE(t.client);
-  std::ofstream(t.analysis / "pose.csv") << "frame\n";
-  EXPECT_EQ(BodyJson(t.Get("/api/matches/" + std::to_string(t.match_id) + "/analysis"))["has_pose"],
-            false);
-  auto res = t.Get(t.PoseUrl("?from_ms=0&to_ms=10"));
-  EXPECT_EQ(res->status, 501) << res->body;
-  EXPECT_NE(ErrorOf(res).find("pose"), std::string::npos);
-}
-
-#endif
 
 }  // namespace
 }  // namespace touchline::server

@@ -61,8 +61,7 @@ void RegisterReviewRoutes(httplib::Server& http, ServerState& state);
 // Called by RegisterAnalysisRoutes: pose.csv rows in a time window.
 void RegisterPoseRoutes(httplib::Server& http, ServerState& state);
 
-// Whether the analyze folder holds a pose.csv that this build can serve
-// (false in a build without the pose module, TOUCHLINE_POSE_ENABLED=OFF).
+// Whether the analyze folder holds a pose.csv.
 bool HasPoseCsv(const std::filesystem::path& analysis_dir);
 
 // The match's video relative to the media folder, when it lies inside it and

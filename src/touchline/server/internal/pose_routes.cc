@@ -8,13 +8,10 @@
 #include <cmath>
 #include <map>
 
+#include "touchline/pose/pose_table.h"
 #include "touchline/server/internal/file_cache.h"
 #include "touchline/server/internal/http_util.h"
 #include "touchline/util/log.h"
-
-#if TOUCHLINE_HAS_POSE
-#include "touchline/pose/pose_table.h"
-#endif
 
 namespace touchline::server::internal {
 namespace {
@@ -52,8 +49,6 @@ Result<PoseWindow> ParsePoseWindow(const httplib::Request& req) {
   }
   return PoseWindow{*from_ms, *to_ms};
 }
-
-#if TOUCHLINE_HAS_POSE
 
 // Error messages of the readers name the server's absolute path; the client
 // knows the file by its place in the media folder.
@@ -128,17 +123,11 @@ Json SkeletonJson() {
   return Json{{"keypoint_names", names}, {"skeleton", limbs}};
 }
 
-#endif  // TOUCHLINE_HAS_POSE
-
 }  // namespace
 
 bool HasPoseCsv(const std::filesystem::path& analysis_dir) {
-#if TOUCHLINE_HAS_POSE
   std::error_code ec;
   return std::filesystem::is_regular_file(analysis_dir / "pose.csv", ec);
-#else
-  return false;
-#endif
 }
 
 void RegisterPoseRoutes(httplib::Server& http, ServerState& state) {
@@ -153,7 +142,6 @@ void RegisterPoseRoutes(httplib::Server& http, ServerState& state) {
     if (!match) return ReplyError(res, match.error());
     auto window = ParsePoseWindow(req);
     if (!window) return ReplyError(res, window.error());
-#if TOUCHLINE_HAS_POSE
     const auto dir = FindAnalysisDir(state, *match);
     if (!dir || !HasPoseCsv(*dir)) {
       return ReplyError(
@@ -190,9 +178,6 @@ void RegisterPoseRoutes(httplib::Server& http, ServerState& state) {
     out["match_id"] = match->id;
     out["frames"] = frames;
     ReplyJson(res, 200, out);
-#else
-    ReplyError(res, 501, "this build has no pose module (TOUCHLINE_POSE_ENABLED=OFF)");
-#endif
   });
 }
 
