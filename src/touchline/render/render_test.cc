@@ -40,7 +40,7 @@ TEST(RenderRadar, NominalPlayersAtTheirPitchPositions) {
   EXPECT_TRUE(Near(at(60, 50), style.referee_bgr));
   EXPECT_TRUE(Near(at(40, 60), style.ball_bgr));
   EXPECT_TRUE(Near(at(52.5, 20), style.line_bgr, 60));  // Halfway line.
-  EXPECT_TRUE(Near(at(30, 20), style.grass_bgr));        // Empty grass.
+  EXPECT_TRUE(Near(at(30, 20), style.grass_bgr));       // Empty grass.
   cv::imwrite((testing::TempDir() / "radar.png").string(), radar);
 }
 
@@ -53,7 +53,7 @@ TEST(DrawAnnotations, NominalBoxInTeamColour) {
   DrawAnnotations(frame, {player, ball}, style);
   EXPECT_TRUE(Near(frame.at<cv::Vec3b>(110, 100), style.team_bgr[1]));  // Left edge of the box.
   EXPECT_TRUE(Near(frame.at<cv::Vec3b>(110, 115), cv::Scalar(60, 130, 60)));  // Inside untouched.
-  EXPECT_TRUE(Near(frame.at<cv::Vec3b>(140, 203), style.ball_bgr));  // Marker above the ball.
+  EXPECT_TRUE(Near(frame.at<cv::Vec3b>(140, 203), style.ball_bgr));        // Marker above the ball.
   EXPECT_TRUE(Near(frame.at<cv::Vec3b>(150, 50), style.team_bgr[1], 80));  // Trail start.
 }
 
@@ -73,6 +73,37 @@ TEST(RadarOptions, InvalidInput) {
   RadarOptions o;
   o.pixels_per_metre = 0;
   EXPECT_NE(o.Validate().error().message.find("pixels_per_metre"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace touchline
+
+namespace touchline {
+namespace {
+
+TEST(DrawSkeleton, LimbsBetweenSeenKeypointsOnly) {
+  cv::Mat frame(200, 200, CV_8UC3, cv::Scalar(0, 0, 0));
+  PoseKeypoints pose;
+  pose.reliable = true;
+  for (auto& k : pose.keypoints) k = {0, 0, 0};
+  // Left hip -> left knee (a COCO limb), both seen; left knee -> left ankle
+  // with the ankle below the score threshold.
+  pose[CocoKeypoint::kLeftHip] = {100.5, 50.5, 0.9};
+  pose[CocoKeypoint::kLeftKnee] = {100.5, 120.5, 0.8};
+  pose[CocoKeypoint::kLeftAnkle] = {100.5, 190.5, 0.1};
+  const cv::Scalar red(0, 0, 255);
+  DrawSkeleton(frame, pose, red, 0.3);
+  EXPECT_EQ(frame.at<cv::Vec3b>(85, 100), cv::Vec3b(0, 0, 255));      // Mid-thigh: the limb.
+  EXPECT_EQ(frame.at<cv::Vec3b>(160, 100), cv::Vec3b(0, 0, 0));       // Mid-shin: ankle not seen.
+  EXPECT_EQ(frame.at<cv::Vec3b>(50, 100), cv::Vec3b(255, 255, 255));  // Joint dot.
+  // Unreliable poses are dotted: some of the thigh stays dark.
+  cv::Mat dotted(200, 200, CV_8UC3, cv::Scalar(0, 0, 0));
+  pose.reliable = false;
+  DrawSkeleton(dotted, pose, red, 0.3);
+  int lit = 0, dark = 0;
+  for (int y = 56; y < 115; ++y) (dotted.at<cv::Vec3b>(y, 100)[2] > 100 ? lit : dark)++;
+  EXPECT_GT(lit, 10);
+  EXPECT_GT(dark, 10);
 }
 
 }  // namespace
