@@ -1,0 +1,1 @@
+touchline_add_module(NAME events MODULES util math geometry)

@@ -1,0 +1,197 @@
+// `touchline events` (events from tracking data by the rule engine) and
+// `touchline eval events` (detected events against reference events:
+// optimal one-to-one matching within a tolerance, per type P/R/F1).
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "touchline/events/event.h"
+#include "touchline/events/rule_engine.h"
+#include "touchline/exe/command.h"
+#include "touchline/io/event_tracking.h"
+#include "touchline/io/metrica_events.h"
+#include "touchline/metrics/event_eval.h"
+#include "touchline/util/file.h"
+#include "touchline/util/json.h"
+
+namespace touchline::exe {
+namespace {
+
+namespace fs = std::filesystem;
+
+int RunEvents(const std::vector<std::string>& args) {
+  std::string tracking, metadata, format, out = "events.json", csv;
+  bool json = false;
+  events::RuleEngineOptions options;
+  FlagParser parser(
+      "touchline events --tracking FILE [--metadata FILE] [--format F] [--out events.json] "
+      "[--csv events.csv] [--json]",
+      "Detects football events (passes, carries, possession changes, shots, goals, balls out, "
+      "restarts) from tracking data with the rule engine (doc/events.md) and writes "
+      "events.json and events.csv (doc/formats.md).");
+  parser.AddString("tracking", &tracking,
+                   "tracking file: EPTS raw text, Metrica CSV (home file) or tracks.csv", true);
+  parser.AddString("metadata", &metadata,
+                   "EPTS metadata.xml (default: metadata.xml beside the tracking), or the away "
+                   "team's file for Metrica CSV");
+  parser.AddString("format", &format,
+                   "metrica-epts, metrica-csv or touchline (default: sniffed from the file)");
+  parser.AddString("out", &out, "events.json to write (default events.json)");
+  parser.AddString("csv", &csv, "events.csv to write (default: beside --out)");
+  parser.AddBool("json", &json, "print a JSON summary (counts per type) to stdout");
+  parser.AddDouble("control-radius-m", &options.control_radius_m,
+                   "ball within this of a player = control (default 1.5)");
+  parser.AddDouble("shot-min-speed-mps", &options.shot_min_speed_mps,
+                   "smoothed ball speed of a shot (default 12)");
+  parser.AddDouble("shot-max-distance-m", &options.shot_max_distance_m,
+                   "largest distance from the goal of a shot (default 30)");
+  parser.AddDouble("min-confidence", &options.min_confidence,
+                   "drop events below this confidence (default 0)");
+  int exit_code = kExitOk;
+  if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
+  std::optional<io::TrackingFormat> fmt_opt;
+  if (!format.empty()) {
+    auto f = io::TrackingFormatFromString(format);
+    if (!f) {
+      std::cerr << "error: --format: " << f.error().message << "\n";
+      return kExitUsage;
+    }
+    fmt_opt = *f;
+  }
+  std::optional<fs::path> meta;
+  if (!metadata.empty()) meta = metadata;
+  auto data = io::ReadTrackingForEvents(tracking, meta, fmt_opt);
+  if (!data) return ReportError(data.error());
+  auto summary = events::DetectEventsByRules(*data, options);
+  if (!summary) return ReportError(summary.error());
+  const fs::path out_path = out;
+  const fs::path csv_path = csv.empty() ? out_path.parent_path() / "events.csv" : fs::path(csv);
+  if (auto s = WriteFileAtomic(out_path,
+                               events::FormatEventsJson(summary->events, summary->spans, &*data));
+      !s)
+    return ReportError(s.error());
+  if (auto s = WriteFileAtomic(csv_path, events::FormatEventsCsv(summary->events)); !s)
+    return ReportError(s.error());
+  std::map<std::string, int> counts;
+  for (const auto& e : summary->events) ++counts[std::string(events::ToString(e.type))];
+  std::cerr << fmt::format("{} frames ({} with ball), {} control segments, {} events -> {}, {}\n",
+                           summary->frames, summary->frames_with_ball, summary->control_segments,
+                           summary->events.size(), out_path.string(), csv_path.string());
+  if (json) {
+    OrderedJson j;
+    j["tracking"] = tracking;
+    j["frames"] = summary->frames;
+    j["frames_with_ball"] = summary->frames_with_ball;
+    j["control_segments"] = summary->control_segments;
+    j["flicker_removed"] = summary->flicker_removed;
+    j["flybys_rejected"] = summary->flybys_rejected;
+    j["events"] = summary->events.size();
+    j["counts"] = counts;
+    j["out"] = out_path.string();
+    j["csv"] = csv_path.string();
+    std::cout << j.dump(2) << "\n";
+  }
+  return kExitOk;
+}
+
+int RunEvalEvents(const std::vector<std::string>& args) {
+  std::string gt, gt_format, pred;
+  double tolerance_s = 1.0;
+  std::optional<double> from_s, to_s;
+  bool json = false;
+  FlagParser parser(
+      "touchline eval events --gt FILE --gt-format metrica-json|touchline --pred events.json "
+      "[--tolerance-s T] [--from-s A] [--to-s B] [--json]",
+      "Scores detected events against reference events: optimal one-to-one matching of events "
+      "of the same type within the tolerance; per type gt, pred, tp, precision, recall, f1 and "
+      "median time error, plus micro and macro F1 (doc/events.md).");
+  parser.AddString("gt", &gt, "reference events file", true);
+  parser.AddString("gt-format", &gt_format,
+                   "metrica-json (types are Metrica's names) or touchline (events.json)", true);
+  parser.AddString("pred", &pred, "detected events (events.json)", true);
+  parser.AddDouble("tolerance-s", &tolerance_s, "largest time difference of a match (default 1)");
+  parser.AddOptionalDouble("from-s", &from_s, "score only events starting at or after this time");
+  parser.AddOptionalDouble("to-s", &to_s, "score only events starting at or before this time");
+  parser.AddBool("json", &json, "print the report as JSON");
+  int exit_code = kExitOk;
+  if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
+  if (gt_format != "metrica-json" && gt_format != "touchline") {
+    std::cerr << "error: --gt-format: expected metrica-json or touchline, got '" << gt_format
+              << "'\n";
+    return kExitUsage;
+  }
+  auto in_window = [&](double t) { return (!from_s || t >= *from_s) && (!to_s || t <= *to_s); };
+  auto predicted = events::ReadEventsJson(pred);
+  if (!predicted) return ReportError(predicted.error());
+  std::vector<ScoredEvent> g, p;
+  EventEvalOptions options;
+  options.tolerance_s = tolerance_s;
+  const bool metrica = gt_format == "metrica-json";
+  if (metrica) {
+    auto ref = io::ReadMetricaEventsJsonFile(gt);
+    if (!ref) return ReportError(ref.error());
+    for (const auto& e : *ref) {
+      if (in_window(e.start_s)) g.push_back({e.type, e.start_s});
+    }
+    for (const auto& e : *predicted) {
+      auto type = io::MetricaTypeOf(e);
+      if (type && in_window(e.start_s)) p.push_back({*type, e.start_s});
+    }
+    options.types = io::MetricaScoredTypes();
+  } else {
+    auto ref = events::ReadEventsJson(gt);
+    if (!ref) return ReportError(ref.error());
+    for (const auto& e : *ref) {
+      if (in_window(e.start_s)) g.push_back({std::string(events::ToString(e.type)), e.start_s});
+    }
+    for (const auto& e : *predicted) {
+      if (in_window(e.start_s)) p.push_back({std::string(events::ToString(e.type)), e.start_s});
+    }
+  }
+  auto report = EvaluateEvents(g, p, options);
+  if (!report) return ReportError(report.error());
+  if (json) {
+    OrderedJson j;
+    j["gt"] = gt;
+    j["gt_format"] = gt_format;
+    j["pred"] = pred;
+    j["tolerance_s"] = tolerance_s;
+    j["from_s"] = from_s ? OrderedJson(*from_s) : OrderedJson();
+    j["to_s"] = to_s ? OrderedJson(*to_s) : OrderedJson();
+    OrderedJson types = OrderedJson::object();
+    for (const auto& [name, s] : report->types) {
+      types[name] = {{"gt", s.gt},
+                     {"pred", s.pred},
+                     {"tp", s.tp},
+                     {"precision", s.precision},
+                     {"recall", s.recall},
+                     {"f1", s.f1},
+                     {"time_error_s", {{"median", s.median_time_error_s}}}};
+    }
+    j["types"] = types;
+    j["micro_f1"] = report->micro_f1;
+    j["macro_f1"] = report->macro_f1;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format("{:<14} {:>4} {:>4} {:>4} {:>6} {:>6} {:>6} {:>8}\n", "type", "gt",
+                             "pred", "tp", "prec", "recall", "f1", "med_dt_s");
+    for (const auto& [name, s] : report->types) {
+      std::cout << fmt::format("{:<14} {:>4} {:>4} {:>4} {:>6.3f} {:>6.3f} {:>6.3f} {:>8.3f}\n",
+                               name, s.gt, s.pred, s.tp, s.precision, s.recall, s.f1,
+                               s.median_time_error_s);
+    }
+    std::cout << fmt::format("micro_f1 {:.3f}  macro_f1 {:.3f}\n", report->micro_f1,
+                             report->macro_f1);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+TL_REGISTER_COMMAND("events", "football events from tracking data (rule engine)", RunEvents);
+TL_REGISTER_SUBCOMMAND("eval", "events",
+                       "score detected events against reference events (per type P/R/F1)",
+                       RunEvalEvents);
+
+}  // namespace touchline::exe
