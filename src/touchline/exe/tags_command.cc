@@ -389,6 +389,60 @@ int RunTagsQuery(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+int RunTagsMatch(const std::vector<std::string>& args) {
+  const std::string usage =
+      "touchline tags match add|list|set-video --db DB [--id M] [--video PATH] [--fps F] "
+      "[--home NAME --away NAME] [--json]";
+  if (args.empty() || (args[0] != "add" && args[0] != "list" && args[0] != "set-video")) {
+    return UsageError("give add, list or set-video: " + usage);
+  }
+  const std::string action = args[0];
+  MatchCommand c;
+  std::string db, video, home, away;
+  std::optional<double> fps;
+  bool json = false;
+  FlagParser parser(usage,
+                    "Registers a match with its video and teams (add), lists the matches (list), "
+                    "or points a match at another video (set-video). The video path is what "
+                    "`touchline serve --media DIR` finds below DIR.");
+  parser.AddString("db", &db, "tag database (add creates it when missing)", true);
+  parser.AddString("id", &c.id, "match name (set-video: name or numeric id)");
+  parser.AddString("video", &video, "video path, relative to serve's --media folder");
+  parser.AddOptionalDouble("fps", &fps, "frame-rate hint for the UI's frame stepping");
+  parser.AddString("home", &home, "home team name (team A in tracks.csv)");
+  parser.AddString("away", &away, "away team name (team B)");
+  parser.AddBool("json", &json, "list: JSON instead of a table");
+  int exit_code = kExitOk;
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (!ParseFlagsOrExit(parser, rest, &exit_code)) return exit_code;
+  c.db = db;
+  c.video = video;
+  c.fps = fps;
+  if (!home.empty()) c.home = home;
+  if (!away.empty()) c.away = away;
+  if (action == "list") {
+    auto matches = RunMatchList(c.db);
+    if (!matches) return ReportError(matches.error());
+    if (json) {
+      Json list = Json::array();
+      for (const auto& m : *matches) list.push_back(ToJson(m));
+      std::cout << Json{{"matches", list}}.dump(2) << "\n";
+    } else {
+      for (const auto& m : *matches) {
+        std::cout << fmt::format("{}\t{}\t{}\t{}\t{} v {}\n", m.id, m.name, m.video_path,
+                                 m.fps_hint ? fmt::format("{}", *m.fps_hint) : "-", m.home_team,
+                                 m.away_team);
+      }
+    }
+    return kExitOk;
+  }
+  if (c.id.empty()) return UsageError("--id M is required for " + action);
+  auto match = action == "add" ? RunMatchAdd(c) : RunMatchSetVideo(c);
+  if (!match) return ReportError(match.error());
+  std::cout << ToJson(*match).dump() << "\n";
+  return kExitOk;
+}
+
 TL_REGISTER_SUBCOMMAND("tags", "init", "create or migrate a tag database", RunTagsInit);
 TL_REGISTER_SUBCOMMAND("tags", "schema", "print the built-in schema or validate one",
                        RunTagsSchema);
@@ -402,6 +456,8 @@ TL_REGISTER_SUBCOMMAND("tags", "agreement", "inter-analyst agreement of a match"
 TL_REGISTER_SUBCOMMAND("tags", "merge-tracking", "attach tracking context to tags",
                        RunTagsMergeTracking);
 TL_REGISTER_SUBCOMMAND("tags", "query", "filter tags and cut clips", RunTagsQuery);
+TL_REGISTER_SUBCOMMAND("tags", "match", "add, list or re-point matches (video, fps, teams)",
+                       RunTagsMatch);
 
 }  // namespace
 }  // namespace touchline::exe

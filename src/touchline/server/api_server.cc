@@ -325,6 +325,7 @@ Result<std::unique_ptr<ApiServer>> ApiServer::Create(const ServerOptions& option
   http.Get("/api/.*", unknown_api);
   http.Post("/api/.*", unknown_api);
   http.Put("/api/.*", unknown_api);
+  http.Patch("/api/.*", unknown_api);
   http.Delete("/api/.*", unknown_api);
 
   http.Get("/(.*)", [&state](const httplib::Request& req, httplib::Response& res) {

@@ -317,6 +317,59 @@ TEST(ApiServer, TagLifecycleKeepsHistory) {
   EXPECT_EQ(t.client->Get(tag_url.c_str(), t.Auth())->status, 404);
 }
 
+// PATCH is an RFC 7396 merge patch: each qualifier edit keeps the others,
+// null removes, and a stale revision is 409 with the current tag.
+TEST(ApiServer, PatchMergesFieldsAndRefusesStaleRevisions) {
+  TestServer t;
+  ASSERT_TRUE(t.client);
+  auto match = t.Post("/api/matches", Json{{"name", "m1"}});
+  ASSERT_EQ(match->status, 201) << match->body;
+  const std::string base = "/api/matches/" + std::to_string(BodyJson(match)["id"].get<long long>());
+  auto created = t.Post(base + "/tags", Json{{"analyst", "alice"}, {"code", "attacking.pass"},
+                                             {"start_ms", 1000.0}, {"notes", "n"}});
+  ASSERT_EQ(created->status, 201) << created->body;
+  const Json tag = BodyJson(created);
+  const std::string url = "/api/tags/" + std::to_string(tag["id"].get<long long>());
+  const auto patch = [&](const Json& body) {
+    return t.client->Patch(url.c_str(), t.Auth(), body.dump(), "application/json");
+  };
+  auto a = patch(Json{{"analyst", "alice"}, {"qualifiers", {{"outcome", "success"}}}});
+  ASSERT_EQ(a->status, 200) << a->body;
+  auto b = patch(Json{{"analyst", "bob"}, {"qualifiers", {{"body_part", "right_foot"}}}});
+  ASSERT_EQ(b->status, 200) << b->body;
+  auto c = patch(Json{{"analyst", "bob"}, {"qualifiers", {{"player", "A7"}}}, {"x_m", 10.0},
+                      {"y_m", 20.0}});
+  ASSERT_EQ(c->status, 200) << c->body;
+  Json now = BodyJson(c);
+  EXPECT_EQ(now["qualifiers"],
+            (Json{{"outcome", "success"}, {"body_part", "right_foot"}, {"player", "A7"}}));
+  EXPECT_EQ(now["notes"], "n");
+  EXPECT_EQ(now["analyst"], "alice");  // The author stays.
+  EXPECT_DOUBLE_EQ(now["x_m"].get<double>(), 10.0);
+
+  auto removed = patch(Json{{"analyst", "bob"}, {"qualifiers", {{"outcome", nullptr}}},
+                            {"x_m", nullptr}, {"y_m", nullptr}, {"revision", now["revision"]}});
+  ASSERT_EQ(removed->status, 200) << removed->body;
+  EXPECT_EQ(BodyJson(removed)["qualifiers"], (Json{{"body_part", "right_foot"}, {"player", "A7"}}));
+  EXPECT_TRUE(BodyJson(removed)["x_m"].is_null());
+
+  // A second editor still holding the old revision is refused and told the current tag.
+  auto stale = patch(Json{{"analyst", "carol"}, {"notes", "mine"}, {"revision", now["revision"]}});
+  ASSERT_EQ(stale->status, 409) << stale->body;
+  EXPECT_EQ(BodyJson(stale)["tag"]["revision"], BodyJson(removed)["revision"]);
+  EXPECT_EQ(BodyJson(stale)["tag"]["notes"], "n");
+  EXPECT_EQ(patch(Json{{"notes", "x"}})->status, 400);                          // No editor.
+  EXPECT_EQ(patch(Json{{"analyst", "bob"}, {"start_ms", -5}})->status, 400);    // Invalid result.
+  EXPECT_EQ(patch(Json{{"analyst", "bob"}, {"revision", "old"}})->status, 400);
+  EXPECT_EQ(t.client->Patch("/api/tags/999", t.Auth(), Json{{"analyst", "bob"}}.dump(),
+                            "application/json")->status, 404);
+  auto history = t.client->Get((url + "/history").c_str(), t.Auth());
+  const Json h = BodyJson(history)["history"];
+  ASSERT_EQ(h.size(), 5u);
+  EXPECT_EQ(h[2]["before"]["qualifiers"], (Json{{"outcome", "success"}}));
+  EXPECT_EQ(h[2]["after"]["qualifiers"], (Json{{"outcome", "success"}, {"body_part", "right_foot"}}));
+}
+
 // Review fixture: alice and bob tag three events (doc: hand-made case).
 //   ~1 s: both attacking.pass.short (matched, same code)
 //   ~5 s: alice attacking.shot.open_play, bob nothing ("no event")

@@ -35,6 +35,62 @@ Result<Match> FindOrCreateMatch(TagStore& store, const std::string& name,
   return store.AddMatch(nm);
 }
 
+namespace {
+
+// A match by name, or by numeric id when no match has that name.
+Result<Match> FindMatchByNameOrId(TagStore& store, const std::string& id) {
+  if (id.empty()) return InvalidArgument("--id: empty match name");
+  auto m = store.FindMatch(id);
+  if (m || m.error().code != ErrorCode::kNotFound) return m;
+  const bool numeric = id.find_first_not_of("0123456789") == std::string::npos;
+  if (numeric) {
+    auto by_id = store.GetMatch(std::stoll(id));
+    if (by_id) return by_id;
+  }
+  return m;
+}
+
+Status ValidateFps(const std::optional<double>& fps) {
+  if (fps && !(*fps > 0 && *fps < 1000)) {
+    return InvalidArgument(fmt::format("--fps: must be in (0, 1000), got {}", *fps));
+  }
+  return OkStatus();
+}
+
+}  // namespace
+
+Result<Match> RunMatchAdd(const MatchCommand& c) {
+  if (c.id.empty()) return InvalidArgument("--id: the new match's name is required");
+  TL_RETURN_IF_ERROR(ValidateFps(c.fps));
+  TagStoreOptions o;
+  o.path = c.db;
+  TL_ASSIGN_OR_RETURN(auto store, TagStore::Create(o));
+  Match m;
+  m.name = c.id;
+  m.video_path = c.video;
+  m.fps_hint = c.fps;
+  m.home_team = c.home.value_or("");
+  m.away_team = c.away.value_or("");
+  return store->AddMatch(m);
+}
+
+Result<std::vector<Match>> RunMatchList(const std::filesystem::path& db) {
+  TL_ASSIGN_OR_RETURN(auto store, OpenExistingStore(db));
+  return store->ListMatches();
+}
+
+Result<Match> RunMatchSetVideo(const MatchCommand& c) {
+  if (c.video.empty()) return InvalidArgument("--video: the video path is required");
+  TL_RETURN_IF_ERROR(ValidateFps(c.fps));
+  TL_ASSIGN_OR_RETURN(auto store, OpenExistingStore(c.db));
+  TL_ASSIGN_OR_RETURN(Match m, FindMatchByNameOrId(*store, c.id));
+  m.video_path = c.video;
+  if (c.fps) m.fps_hint = c.fps;
+  if (c.home) m.home_team = *c.home;
+  if (c.away) m.away_team = *c.away;
+  return store->UpdateMatch(m);
+}
+
 Result<int> InitTagDatabase(const std::filesystem::path& db) {
   TagStoreOptions o;
   o.path = db;

@@ -30,6 +30,20 @@ Result<Match> FindOrCreateMatch(TagStore& store, const std::string& name,
 // tags init: creates or migrates the database; returns its schema version.
 Result<int> InitTagDatabase(const std::filesystem::path& db);
 
+// tags match add|list|set-video: register a match with its video and teams,
+// list matches, point a match at another video. `id` is the match's name or
+// its numeric id (set-video); add refuses a name that exists.
+struct MatchCommand {
+  std::filesystem::path db;
+  std::string id;     // Name (add: the new match's name).
+  std::string video;  // Path of the video, as `serve --media` sees it (relative to it).
+  std::optional<double> fps;  // Frame-rate hint for the UI.
+  std::optional<std::string> home, away;
+};
+Result<Match> RunMatchAdd(const MatchCommand& c);
+Result<std::vector<Match>> RunMatchList(const std::filesystem::path& db);
+Result<Match> RunMatchSetVideo(const MatchCommand& c);
+
 struct AddTagCommand {
   std::filesystem::path db;
   std::string match;

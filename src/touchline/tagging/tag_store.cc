@@ -134,7 +134,9 @@ Json ToJson(const Match& m) {
               {"name", m.name},
               {"video_path", m.video_path},
               {"fps_hint", OptOrNull(m.fps_hint)},
-              {"created_at", m.created_at}};
+              {"created_at", m.created_at},
+              {"home_team", m.home_team},
+              {"away_team", m.away_team}};
 }
 
 Json ToJson(const Analyst& a) {

@@ -45,6 +45,9 @@ struct Match {
   // stepping; tag times are always presentation timestamps in ms.
   std::optional<double> fps_hint;
   std::string created_at;  // ISO 8601 UTC, set by the store.
+  // The two teams' names (home = team "A" of tracks.csv, away = "B"); may be empty.
+  std::string home_team;
+  std::string away_team;
 };
 
 struct Analyst {
@@ -224,6 +227,10 @@ class TagStore {
   // kNotFound when there is no match with that name.
   virtual Result<Match> FindMatch(std::string_view name) = 0;
   virtual Result<std::vector<Match>> ListMatches() = 0;
+  // Replaces the stored match with id match.id (name, video, fps hint,
+  // teams); created_at stays. kNotFound for an unknown id, kInvalidArgument
+  // for a name another match has.
+  virtual Result<Match> UpdateMatch(const Match& match) = 0;
 
   // Analysts. GetOrAddAnalyst returns the existing analyst of that name or adds one.
   virtual Result<Analyst> AddAnalyst(std::string_view name) = 0;
@@ -246,6 +253,13 @@ class TagStore {
   // Replaces the stored tag with id tag.id (match_id may not change); the
   // old version goes to the history. editor_id: who edits (may be invalid).
   virtual Result<Tag> UpdateTag(const Tag& tag, analyst_id_t editor_id) = 0;
+  // UpdateTag only when the stored tag is still at `expected_revision`
+  // (compare-and-swap inside the write transaction); otherwise
+  // kFailedPrecondition and nothing changes. Field-level edits (the HTTP
+  // PATCH route) read, merge and write with this, so two editors never
+  // overwrite each other's fields.
+  virtual Result<Tag> UpdateTagIfRevision(const Tag& tag, revision_t expected_revision,
+                                          analyst_id_t editor_id) = 0;
   // Deletes a tag (and its merged context); the history keeps its last version.
   virtual Status DeleteTag(tag_id_t id, analyst_id_t editor_id) = 0;
   virtual Result<std::vector<Tag>> ListTags(const TagFilter& filter) = 0;

@@ -388,6 +388,7 @@ TEST(TagStore, MigratesVersionOneDatabase) {
           "DROP TABLE tag_context; DROP TABLE roster; ALTER TABLE tags DROP COLUMN external_id; "
           "ALTER TABLE tags DROP COLUMN window_start_ms; ALTER TABLE tags DROP COLUMN window_end_ms; "
           "DROP TABLE match_schemas; "
+          "ALTER TABLE matches DROP COLUMN home_team; ALTER TABLE matches DROP COLUMN away_team; "
           "PRAGMA user_version=1",
           nullptr, nullptr, nullptr),
       SQLITE_OK);

@@ -94,7 +94,7 @@ TEST(TagsCli, TwoAnalystWorkflow) {
   std::string db = (dir / "tags.db").string();
   auto init = RunTouchline("tags init --db " + db);
   ASSERT_EQ(init.exit_code, 0) << init.err;
-  EXPECT_EQ(ParseOut(init)["schema_version"], 5);  // doc/database.md: migrations 1-5
+  EXPECT_EQ(ParseOut(init)["schema_version"], 6);  // doc/database.md: migrations 1-6
   // The hand-computed case of tag_agreement_test.cc, through files.
   ASSERT_TRUE(WriteFileAtomic(
       dir / "alice.csv",

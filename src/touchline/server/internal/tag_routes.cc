@@ -189,6 +189,58 @@ void RegisterTagRoutes(httplib::Server& http, ServerState& state) {
              return OkStatus();
            }));
 
+  // Field-level edit: the body is an RFC 7396 JSON Merge Patch of the tag
+  // ({"qualifiers": {"outcome": "success"}} sets one qualifier and keeps the
+  // others; null removes a member) plus "analyst" (the editor) and, optionally,
+  // "revision": the revision the client edited. A stale revision is 409 with
+  // the current tag, so the client can show what changed; without one the
+  // patch is applied to the latest version. The read-merge-write runs as a
+  // compare-and-swap on the revision (UpdateTagIfRevision), so an edit from
+  // another process between the read and the write is never overwritten.
+  http.Patch(R"(/api/tags/(\d+))", Locked(state, [&state](const auto& req, auto& res) -> Status {
+               TL_ASSIGN_OR_RETURN(auto id, PathId(req));
+               TL_ASSIGN_OR_RETURN(Json body, ParseJsonBody(req));
+               TL_ASSIGN_OR_RETURN(Analyst editor, AnalystFromBody(*state.store, body));
+               std::optional<tagging::revision_t> client_revision;
+               if (auto it = body.find("revision"); it != body.end() && !it->is_null()) {
+                 if (!it->is_number_integer()) {
+                   return InvalidArgument("request body: field 'revision': expected an integer");
+                 }
+                 client_revision = it->get<tagging::revision_t>();
+               }
+               Json patch = body;
+               for (const char* owned : {"analyst", "revision", "id", "match_id", "analyst_id",
+                                         "created_at", "updated_at"}) {
+                 patch.erase(owned);
+               }
+               constexpr int kAttempts = 5;
+               for (int attempt = 0;; ++attempt) {
+                 TL_ASSIGN_OR_RETURN(Tag current, state.store->GetTag(id));
+                 TL_ASSIGN_OR_RETURN(auto names, AnalystNames(*state.store));
+                 if (client_revision && *client_revision != current.revision) {
+                   ReplyJson(res, 409,
+                             Json{{"error", fmt::format("tag {} changed since revision {} (now {})",
+                                                        id, *client_revision, current.revision)},
+                                  {"tag", TagToApiJson(current, names)}});
+                   return OkStatus();
+                 }
+                 Json merged = tagging::ToJson(current);
+                 merged.merge_patch(patch);
+                 TL_ASSIGN_OR_RETURN(Tag tag,
+                                     TagFromBody(merged, current.match_id, current.analyst_id));
+                 tag.id = id;
+                 auto stored = state.store->UpdateTagIfRevision(tag, current.revision, editor.id);
+                 if (stored) {
+                   ReplyJson(res, 200, TagToApiJson(*stored, names));
+                   return OkStatus();
+                 }
+                 if (stored.error().code != ErrorCode::kFailedPrecondition ||
+                     attempt + 1 >= kAttempts) {
+                   return std::unexpected(stored.error());
+                 }
+               }
+             }));
+
   http.Delete(R"(/api/tags/(\d+))", Locked(state, [&state](const auto& req, auto& res) -> Status {
                 TL_ASSIGN_OR_RETURN(auto id, PathId(req));
                 TL_ASSIGN_OR_RETURN(Analyst editor, AnalystFromQuery(*state.store, req));

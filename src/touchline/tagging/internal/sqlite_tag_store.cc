@@ -103,6 +103,11 @@ CREATE TABLE match_schemas(
   schema_json TEXT NOT NULL CHECK(json_valid(schema_json) AND json_type(schema_json) = 'object'),
   set_at TEXT NOT NULL);
 )sql",
+      // 6: the two teams of a match (`tags match add --home --away`).
+      R"sql(
+ALTER TABLE matches ADD COLUMN home_team TEXT NOT NULL DEFAULT '';
+ALTER TABLE matches ADD COLUMN away_team TEXT NOT NULL DEFAULT '';
+)sql",
   };
   return kMigrations;
 }
@@ -166,6 +171,8 @@ Match ReadMatchRow(const Statement& st) {
   m.video_path = st.ColumnText(2);
   m.fps_hint = st.ColumnOptionalDouble(3);
   m.created_at = st.ColumnText(4);
+  m.home_team = st.ColumnText(5);
+  m.away_team = st.ColumnText(6);
   return m;
 }
 
@@ -283,13 +290,16 @@ Result<Match> SqliteTagStore::AddMatch(const Match& match) {
   TL_ASSIGN_OR_RETURN(
       Statement st,
       db_.Prepare(
-          "INSERT INTO matches(name, video_path, fps_hint, created_at) VALUES(?1, ?2, ?3, ?4)"));
+          "INSERT INTO matches(name, video_path, fps_hint, created_at, home_team, away_team) "
+          "VALUES(?1, ?2, ?3, ?4, ?5, ?6)"));
   Match out = match;
   out.created_at = NowIso8601();
   TL_RETURN_IF_ERROR(st.BindText(1, match.name));
   TL_RETURN_IF_ERROR(st.BindText(2, match.video_path));
   TL_RETURN_IF_ERROR(st.BindOptionalDouble(3, match.fps_hint));
   TL_RETURN_IF_ERROR(st.BindText(4, out.created_at));
+  TL_RETURN_IF_ERROR(st.BindText(5, match.home_team));
+  TL_RETURN_IF_ERROR(st.BindText(6, match.away_team));
   auto run = st.Run();
   if (!run) {
     if (run.error().code == ErrorCode::kInvalidArgument) {
@@ -305,7 +315,7 @@ Result<Match> SqliteTagStore::AddMatch(const Match& match) {
 Result<Match> SqliteTagStore::GetMatch(match_id_t id) {
   TL_ASSIGN_OR_RETURN(
       Statement st,
-      db_.Prepare("SELECT id, name, video_path, fps_hint, created_at FROM matches WHERE id = ?1"));
+      db_.Prepare("SELECT id, name, video_path, fps_hint, created_at, home_team, away_team FROM matches WHERE id = ?1"));
   TL_RETURN_IF_ERROR(st.BindInt(1, id));
   TL_ASSIGN_OR_RETURN(bool row, st.Step());
   if (!row) return NotFound(fmt::format("{}: no match with id {}", db_.path(), id));
@@ -316,7 +326,7 @@ Result<Match> SqliteTagStore::FindMatch(std::string_view name) {
   TL_ASSIGN_OR_RETURN(
       Statement st,
       db_.Prepare(
-          "SELECT id, name, video_path, fps_hint, created_at FROM matches WHERE name = ?1"));
+          "SELECT id, name, video_path, fps_hint, created_at, home_team, away_team FROM matches WHERE name = ?1"));
   TL_RETURN_IF_ERROR(st.BindText(1, name));
   TL_ASSIGN_OR_RETURN(bool row, st.Step());
   if (!row) return NotFound(fmt::format("{}: no match named '{}'", db_.path(), name));
@@ -326,13 +336,41 @@ Result<Match> SqliteTagStore::FindMatch(std::string_view name) {
 Result<std::vector<Match>> SqliteTagStore::ListMatches() {
   TL_ASSIGN_OR_RETURN(
       Statement st,
-      db_.Prepare("SELECT id, name, video_path, fps_hint, created_at FROM matches ORDER BY id"));
+      db_.Prepare("SELECT id, name, video_path, fps_hint, created_at, home_team, away_team FROM matches ORDER BY id"));
   std::vector<Match> out;
   while (true) {
     TL_ASSIGN_OR_RETURN(bool row, st.Step());
     if (!row) break;
     out.push_back(ReadMatchRow(st));
   }
+  return out;
+}
+
+Result<Match> SqliteTagStore::UpdateMatch(const Match& match) {
+  if (match.name.empty()) return InvalidArgument("match field 'name': empty");
+  if (match.fps_hint && !(*match.fps_hint > 0))
+    return InvalidArgument("match field 'fps_hint': must be > 0");
+  TL_ASSIGN_OR_RETURN(auto tx, WriteTransaction::Begin(&db_));
+  TL_ASSIGN_OR_RETURN(Match before, GetMatch(match.id));
+  TL_ASSIGN_OR_RETURN(Statement st,
+                      db_.Prepare("UPDATE matches SET name = ?1, video_path = ?2, fps_hint = ?3, "
+                                  "home_team = ?4, away_team = ?5 WHERE id = ?6"));
+  TL_RETURN_IF_ERROR(st.BindText(1, match.name));
+  TL_RETURN_IF_ERROR(st.BindText(2, match.video_path));
+  TL_RETURN_IF_ERROR(st.BindOptionalDouble(3, match.fps_hint));
+  TL_RETURN_IF_ERROR(st.BindText(4, match.home_team));
+  TL_RETURN_IF_ERROR(st.BindText(5, match.away_team));
+  TL_RETURN_IF_ERROR(st.BindInt(6, match.id));
+  auto run = st.Run();
+  if (!run) {
+    if (run.error().code == ErrorCode::kInvalidArgument) {
+      return InvalidArgument(db_.path() + ": a match named '" + match.name + "' already exists");
+    }
+    return std::unexpected(run.error());
+  }
+  TL_RETURN_IF_ERROR(tx.Commit());
+  Match out = match;
+  out.created_at = before.created_at;
   return out;
 }
 
@@ -517,9 +555,25 @@ Result<Tag> SqliteTagStore::GetTag(tag_id_t id) {
 }
 
 Result<Tag> SqliteTagStore::UpdateTag(const Tag& tag, analyst_id_t editor_id) {
+  return UpdateTagChecked(tag, std::nullopt, editor_id);
+}
+
+Result<Tag> SqliteTagStore::UpdateTagIfRevision(const Tag& tag, revision_t expected_revision,
+                                                analyst_id_t editor_id) {
+  return UpdateTagChecked(tag, expected_revision, editor_id);
+}
+
+Result<Tag> SqliteTagStore::UpdateTagChecked(const Tag& tag, std::optional<revision_t> expected,
+                                             analyst_id_t editor_id) {
   TL_RETURN_IF_ERROR(ValidateTag(tag));
   TL_ASSIGN_OR_RETURN(auto tx, WriteTransaction::Begin(&db_));
   TL_ASSIGN_OR_RETURN(Tag before, GetTag(tag.id));
+  // Checked inside the write transaction, so no other process can change the
+  // tag between the check and the update.
+  if (expected && before.revision != *expected) {
+    return FailedPrecondition(fmt::format("tag {}: revision {} is stale, the tag is at revision {}",
+                                          tag.id, *expected, before.revision));
+  }
   if (before.match_id != tag.match_id) {
     return InvalidArgument(fmt::format("tag {}: field 'match_id' cannot change ({} -> {})", tag.id,
                                        before.match_id, tag.match_id));

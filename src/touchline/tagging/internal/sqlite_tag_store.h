@@ -23,6 +23,7 @@ class SqliteTagStore final : public TagStore {
   Result<Match> FindMatch(std::string_view name) override;
   Result<std::vector<Match>> ListMatches() override;
 
+  Result<Match> UpdateMatch(const Match& match) override;
   Result<Analyst> AddAnalyst(std::string_view name) override;
   Result<Analyst> FindAnalyst(std::string_view name) override;
   Result<Analyst> GetOrAddAnalyst(std::string_view name) override;
@@ -37,6 +38,8 @@ class SqliteTagStore final : public TagStore {
   Result<std::vector<tag_id_t>> AddTags(const std::vector<Tag>& tags) override;
   Result<Tag> GetTag(tag_id_t id) override;
   Result<Tag> UpdateTag(const Tag& tag, analyst_id_t editor_id) override;
+  Result<Tag> UpdateTagIfRevision(const Tag& tag, revision_t expected_revision,
+                                  analyst_id_t editor_id) override;
   Status DeleteTag(tag_id_t id, analyst_id_t editor_id) override;
   Result<std::vector<Tag>> ListTags(const TagFilter& filter) override;
   Result<std::vector<TagEdit>> TagHistory(tag_id_t id) override;
@@ -53,6 +56,10 @@ class SqliteTagStore final : public TagStore {
  private:
   explicit SqliteTagStore(SqliteDb db) : db_(std::move(db)) {}
   Status Migrate();
+  // UpdateTag, refused with kFailedPrecondition when `expected` is set and
+  // the stored tag's revision differs.
+  Result<Tag> UpdateTagChecked(const Tag& tag, std::optional<revision_t> expected,
+                               analyst_id_t editor_id);
   // Inserts one tag and its history row inside the caller's transaction.
   Result<tag_id_t> InsertTagLocked(const Tag& tag, const std::string& now);
   // Tags matching `where_sql` (parameters ?1.. bound from `params`).
