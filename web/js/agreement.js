@@ -88,14 +88,29 @@ export class AgreementView {
     }
     out.appendChild(kpi);
     const ci = (k) => (k && k.ci95 ? `[${fmt(k.ci95[0])}, ${fmt(k.ci95[1])}]` : '–');
+    // Kappa is undefined when every event got the same code from everyone
+    // (expected agreement 1: no variation to agree beyond chance on); the
+    // figure would read 0 "slight" although the analysts agree completely.
+    const noVariation = (k) => k && k.observed === 1 && (k.expected === 1 || k.expected === null);
     out.appendChild(this.table(['level', 'method', 'kappa', '95% CI', 'alpha', 'label'],
-      report.levels.map((l) => [[null, l.level === 0 ? 'full' : String(l.level)], [null, l.method],
-        [`level-${l.level}-kappa`, fmt(l.kappa && l.kappa.value)], [null, ci(l.kappa)],
-        [`level-${l.level}-alpha`, fmt(l.alpha && l.alpha.value)], [null, l.label || '']]), 'agreement-levels'));
+      report.levels.map((l) => (noVariation(l.kappa)
+        ? [[null, l.level === 0 ? 'full' : String(l.level)], [null, l.method], [`level-${l.level}-kappa`, 'n/a'], [null, '–'],
+          [`level-${l.level}-alpha`, fmt(l.alpha && l.alpha.value)],
+          [null, `all ${l.kappa.n} events agree (one code only: kappa undefined)`]]
+        : [[null, l.level === 0 ? 'full' : String(l.level)], [null, l.method],
+          [`level-${l.level}-kappa`, fmt(l.kappa && l.kappa.value)], [null, ci(l.kappa)],
+          [`level-${l.level}-alpha`, fmt(l.alpha && l.alpha.value)], [null, l.label || '']])), 'agreement-levels'));
     const levelName = report.code_level === 0 ? 'full codes' : `level ${report.code_level}`;
     const caption = document.createElement('div');
     caption.className = 'hint';
-    caption.textContent = `per code (${levelName}), one against the rest; worst: ${report.worst_codes.join(', ') || '–'}`;
+    // Only codes the analysts do not fully agree on are "worst".
+    const kappaOf = new Map(report.codes.map((c) => [c.code, c.kappa]));
+    const worst = report.worst_codes.filter((c) => !(kappaOf.get(c) >= 1));
+    caption.append(`per code (${levelName}), one against the rest; worst: `);
+    const w = document.createElement('span');
+    w.setAttribute('data-testid', 'agreement-worst');
+    w.textContent = worst.join(', ') || 'none (every code agrees)';
+    caption.appendChild(w);
     out.appendChild(caption);
     out.appendChild(this.table(['code', 'kappa', 'label', 'events', 'all agree', 'σt (s)'],
       report.codes.map((c) => [[null, c.code], [`code-${c.code}-kappa`, fmt(c.kappa)], [null, c.label],

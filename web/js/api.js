@@ -6,9 +6,10 @@ const TOKEN_KEY = 'touchline.token';
 const ANALYST_KEY = 'touchline.analyst';
 
 export class ApiError extends Error {
-  constructor(status, message) {
+  constructor(status, message, body = null) {
     super(message);
     this.status = status;
+    this.body = body;  // The JSON answer (a 409 carries the current tag).
   }
 }
 
@@ -41,8 +42,9 @@ async function request(method, path, { body, query, raw } = {}) {
   const res = await fetch(url, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
   if (!res.ok) {
     let message = `HTTP ${res.status}`;
-    try { message = (await res.json()).error || message; } catch { /* not JSON */ }
-    throw new ApiError(res.status, message);
+    let json = null;
+    try { json = await res.json(); message = json.error || message; } catch { /* not JSON */ }
+    throw new ApiError(res.status, message, json);
   }
   if (raw) return res;
   return res.json();
@@ -58,6 +60,8 @@ export const api = {
   changes: (matchId, since) => request('GET', `/api/matches/${matchId}/changes`, { query: { since } }),
   addTag: (matchId, tag) => request('POST', `/api/matches/${matchId}/tags`, { body: tag }),
   updateTag: (id, tag) => request('PUT', `/api/tags/${id}`, { body: tag }),
+  // RFC 7396 merge patch of some fields; `revision` makes a stale edit a 409.
+  patchTag: (id, patch) => request('PATCH', `/api/tags/${id}`, { body: patch }),
   deleteTag: (id, analyst) => request('DELETE', `/api/tags/${id}`, { query: { analyst } }),
   history: (id) => request('GET', `/api/tags/${id}/history`),
   agreement: (matchId, query) => request('GET', `/api/matches/${matchId}/agreement`, { query }),

@@ -18,24 +18,47 @@ const POSE_PREFETCH_MS = 3000;
 const MIN_KEYPOINT_SCORE = 0.3;
 const DEFAULT_COLOURS = { A: '#e63946', B: '#3a86ff', referee: '#ffd60a', goalkeeper: '#2ec4b6', ball: '#ffffff', other: '#bbbbbb' };
 
+// Kit colours closer than this (RGB distance) cannot tell the teams apart
+// on screen (two grey-green shirts on grass): the fixed pair is used then.
+const MIN_TEAM_COLOUR_DISTANCE = 120;
+
+function rgbOf(info) {
+  if (!info) return null;
+  if (Array.isArray(info.color_bgr) && info.color_bgr.length === 3) {
+    const [b, g, r] = info.color_bgr.map((v) => Math.max(0, Math.min(255, Math.round(v))));
+    return [r, g, b];
+  }
+  const c = info.color || info.colour || info.rgb;
+  if (typeof c === 'string' && /^#[0-9a-f]{6}$/i.test(c)) return [1, 3, 5].map((i) => parseInt(c.slice(i, i + 2), 16));
+  if (Array.isArray(c) && c.length === 3) return c.map((v) => Math.max(0, Math.min(255, Math.round(v))));
+  return null;
+}
+
 // Team colours from summary.json when it gives them: "color_bgr": [b, g, r]
 // (what `touchline analyze` writes: the fitted shirt colour, so the boxes
-// match annotated.mp4) or "color": "#rrggbb" | [r, g, b].
+// match annotated.mp4) or "color": "#rrggbb" | [r, g, b]. When the two
+// teams' kit colours are too close to tell apart, the boxes use the fixed
+// contrasting pair (A red, B blue, as analyze's annotated.mp4 and radar.mp4
+// do then) and `kits` keeps the measured colours for a swatch.
 export function teamColours(summary) {
   const colours = { ...DEFAULT_COLOURS };
+  const kits = {};
   const teams = summary && summary.teams;
   if (teams && typeof teams === 'object') {
     for (const [name, info] of Object.entries(teams)) {
-      if (info && Array.isArray(info.color_bgr) && info.color_bgr.length === 3) {
-        const [b, g, r] = info.color_bgr.map((v) => Math.max(0, Math.min(255, Math.round(v))));
-        colours[name] = `rgb(${r},${g},${b})`;
-        continue;
-      }
-      const c = info && (info.color || info.colour || info.rgb);
-      if (typeof c === 'string' && /^#[0-9a-f]{6}$/i.test(c)) colours[name] = c;
-      else if (Array.isArray(c) && c.length === 3) colours[name] = `rgb(${c.map((v) => Math.round(v)).join(',')})`;
+      const rgb = rgbOf(info);
+      if (rgb) kits[name] = rgb;
     }
   }
+  const a = kits.A;
+  const b = kits.B;
+  const alike = a && b && Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) < MIN_TEAM_COLOUR_DISTANCE;
+  for (const [name, rgb] of Object.entries(kits)) {
+    if (alike && (name === 'A' || name === 'B')) continue;
+    colours[name] = `rgb(${rgb.join(',')})`;
+  }
+  Object.defineProperty(colours, 'kits', { value: kits, enumerable: false });
+  Object.defineProperty(colours, 'replaced', { value: Boolean(alike), enumerable: false });
   return colours;
 }
 
@@ -90,8 +113,30 @@ export class Overlay {
     this.poseErrorShown = false;
     this.syncLayers();
     this.colours = teamColours(analysis && analysis.summary);
+    this.renderKits();
     this.lastDrawn = null;
     this.draw(this.app.player.mediaTimeMs);
+  }
+
+  // Swatches of the measured kit colours beside the colour each team is drawn in.
+  renderKits() {
+    const box = document.getElementById('kits');
+    box.replaceChildren();
+    const kits = this.colours.kits || {};
+    for (const team of ['A', 'B']) {
+      if (!kits[team]) continue;
+      const s = document.createElement('span');
+      s.setAttribute('data-testid', 'kit-swatch');
+      const kit = document.createElement('i');
+      kit.className = 'kit-swatch';
+      kit.style.background = `rgb(${kits[team].join(',')})`;
+      const drawn = document.createElement('i');
+      drawn.className = 'kit-swatch';
+      drawn.style.background = this.colours[team];
+      s.append(` ${team} kit`, kit, 'drawn', drawn);
+      s.title = this.colours.replaced ? 'the two kits look alike: drawn in a contrasting pair' : 'drawn in the kit colour';
+      box.appendChild(s);
+    }
   }
 
   chunk(index) {

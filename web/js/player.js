@@ -53,6 +53,17 @@ export class FrameClock {
   }
 }
 
+// Parses what an analyst types for a time: "mm:ss.mmm", "h:mm:ss", "ss.s"
+// (seconds). Returns ms, or null when it is not a time.
+export function parseTime(text) {
+  const t = String(text).trim();
+  if (!/^\d+(:\d{1,2}){0,2}(\.\d+)?$/.test(t)) return null;
+  const parts = t.split(':');
+  let seconds = 0;
+  for (const p of parts) seconds = seconds * 60 + Number(p);
+  return Number.isFinite(seconds) ? Math.round(seconds * 1e6) / 1e3 : null;
+}
+
 export function formatTime(ms) {
   const sign = ms < 0 ? '-' : '';
   const total = Math.abs(ms);
@@ -73,6 +84,13 @@ export class Player {
     this.clipEndMs = null;
     this.onClipEnd = null;
     this.targetFrame = null;  // Frame a step is heading to until it is on screen.
+    // Without a video (a match with tags but no file) the player keeps a
+    // virtual time so the timeline can still be browsed and tags edited.
+    this.hasSource = false;
+    this.reversing = false;  // J shuttle: stepping backwards on a timer.
+    this.reverseRate = 1;
+    // A clip window that runs past the end of the video ends with the video.
+    video.addEventListener('ended', () => this.finishClip());
     this.hasFrameCallback = 'requestVideoFrameCallback' in HTMLVideoElement.prototype;
     if (this.hasFrameCallback) {
       const tick = (now, meta) => {
@@ -104,32 +122,105 @@ export class Player {
   setMediaTime(ms) {
     this.mediaTimeMs = ms;
     if (this.targetFrame !== null && this.clock.frameAt(ms) === this.targetFrame) this.targetFrame = null;
-    if (this.clipEndMs !== null && ms >= this.clipEndMs - 1) {
-      const done = this.onClipEnd;
-      this.clipEndMs = null;
-      this.onClipEnd = null;
-      if (done) done();
-    }
+    if (this.clipEndMs !== null && ms >= this.clipEndMs - 1) this.finishClip();
     for (const fn of this.listeners) fn(ms);
+  }
+
+  finishClip() {
+    if (this.clipEndMs === null) return;
+    const done = this.onClipEnd;
+    this.clipEndMs = null;
+    this.onClipEnd = null;
+    if (done) done();
   }
 
   onFrame(fn) { this.listeners.add(fn); }
   get frame() { return this.clock.frameAt(this.mediaTimeMs); }
   get durationMs() { return Number.isFinite(this.video.duration) ? this.video.duration * 1000 : 0; }
 
-  togglePlay() { if (this.video.paused) this.video.play(); else this.video.pause(); }
+  setSource(url) {
+    this.stopReverse();
+    this.clipEndMs = null;
+    this.onClipEnd = null;
+    this.targetFrame = null;
+    this.measured = [];
+    this.hasSource = Boolean(url);
+    if (url) {
+      this.video.src = url;
+    } else {
+      // removeAttribute alone keeps the old media loaded (and playable):
+      // load() with no source empties the element.
+      this.video.pause();
+      this.video.removeAttribute('src');
+      this.video.load();
+      this.setMediaTime(0);
+    }
+  }
+
+  togglePlay() {
+    this.stopReverse();
+    if (!this.hasSource) return;
+    if (this.video.paused) this.video.play(); else this.video.pause();
+  }
 
   seekToFrame(n) {
     const last = this.durationMs > 0 ? this.clock.frameAt(this.durationMs - 1) : Infinity;
     const target = Math.max(0, Math.min(n, last));
+    if (!this.hasSource) { this.setMediaTime(this.clock.timeOf(target)); return; }
     this.targetFrame = target;
     this.video.currentTime = this.clock.seekTimeOf(target);
+  }
+
+  // Moves by deltaMs of video time (paused), landing on a frame; repeats add
+  // up like frame steps do.
+  seekBy(deltaMs) {
+    this.stopReverse();
+    this.video.pause();
+    const base = this.targetFrame !== null ? this.clock.timeOf(this.targetFrame) : this.mediaTimeMs;
+    this.seekToFrame(this.clock.frameAt(Math.max(0, base + deltaMs)));
+  }
+
+  // J/K/L shuttle (as in editing tools): L plays forward, faster on each
+  // press (1x, 2x, 4x); K stops; J runs backwards, faster on each press.
+  // Chromium cannot play backwards, so J seeks back on a timer.
+  shuttle(key) {
+    if (!this.hasSource) return;
+    if (key === 'k') { this.stopReverse(); this.video.pause(); return; }
+    if (key === 'l') {
+      const wasReversing = this.reversing;
+      this.stopReverse();
+      if (this.video.paused || wasReversing) this.video.playbackRate = 1;
+      else this.video.playbackRate = Math.min(4, this.video.playbackRate * 2);
+      this.video.play();
+      return;
+    }
+    if (key === 'j') {
+      this.video.pause();
+      this.reverseRate = this.reversing ? Math.min(4, this.reverseRate * 2) : 1;
+      if (this.reversing) return;
+      this.reversing = true;
+      const tickMs = 120;
+      const tick = () => {
+        if (!this.reversing) return;
+        const next = this.mediaTimeMs - tickMs * this.reverseRate;
+        if (next <= 0) { this.stopReverse(); this.seekMs(0); return; }
+        this.seekMs(next);
+        this.reverseTimer = setTimeout(tick, tickMs);
+      };
+      tick();
+    }
+  }
+
+  stopReverse() {
+    this.reversing = false;
+    clearTimeout(this.reverseTimer);
   }
 
   // Steps from the frame a seek in flight is heading to (until that frame is
   // presented), so that quick key repeats add up instead of all stepping from
   // the same shown frame.
   step(delta) {
+    this.stopReverse();
     this.video.pause();
     const base = this.targetFrame !== null ? this.targetFrame : this.frame;
     this.seekToFrame(base + delta);
@@ -137,12 +228,18 @@ export class Player {
 
   seekMs(ms) {
     this.targetFrame = null;
+    if (!this.hasSource) { this.setMediaTime(Math.max(0, ms)); return; }
     this.video.currentTime = Math.max(0, ms) / 1000;
   }
 
-  // Plays [startMs, endMs] and calls done() at the end.
+  // Plays [startMs, endMs] and calls done() at the end. The window is
+  // clamped to the video, so a clip whose lag runs past the last frame ends
+  // there (and one that starts after the end is done at once).
   playClip(startMs, endMs, done) {
-    this.clipEndMs = endMs;
+    this.stopReverse();
+    const duration = this.durationMs;
+    if (!this.hasSource || (duration > 0 && startMs >= duration)) { if (done) setTimeout(done, 0); return; }
+    this.clipEndMs = duration > 0 ? Math.min(endMs, duration) : endMs;
     this.onClipEnd = () => { this.video.pause(); if (done) done(); };
     // Play once the seek has landed, so the clip's first frame is shown
     // instead of whatever was decoding when play() was called.

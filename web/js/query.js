@@ -45,13 +45,17 @@ export class QueryView {
       li.dataset.index = i;
       li.setAttribute('data-testid', 'query-hit');
       li.classList.toggle('playing', i === this.playing);
+      // The window as it plays: clamped to the video.
+      const duration = this.app.player.durationMs;
+      const end = duration > 0 ? Math.min(h.clip_end_ms, duration) : h.clip_end_ms;
       li.textContent = `${h.tag.code} · ${h.tag.analyst} · ${formatTime(h.tag.start_ms)}` +
-        ` (clip ${formatTime(h.clip_start_ms)}–${formatTime(h.clip_end_ms)})`;
+        ` (clip ${formatTime(h.clip_start_ms)}–${formatTime(end)})`;
       li.addEventListener('click', () => this.playFrom(i, true));
       list.appendChild(li);
     });
     document.getElementById('query-status').textContent =
-      this.playing >= 0 ? `playing clip ${this.playing + 1} of ${this.hits.length}` : `${this.hits.length} hits`;
+      this.playing >= 0 ? `playing clip ${this.playing + 1} of ${this.hits.length}`
+        : `${this.hits.length} ${this.hits.length === 1 ? 'hit' : 'hits'}`;
     document.getElementById('query-play').disabled = this.hits.length === 0;
     document.getElementById('query-stop').disabled = this.playing < 0;
   }

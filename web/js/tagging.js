@@ -5,7 +5,30 @@
 // nothing; duration codes are stored at start and completed at stop.
 import { api } from './api.js';
 import { createPitch } from './pitch.js';
-import { formatTime } from './player.js';
+import { formatTime, parseTime } from './player.js';
+
+const TAG_FIELDS = ['code', 'start_ms', 'end_ms', 'qualifiers', 'players', 'team', 'x_m', 'y_m', 'notes',
+  'window_start_ms', 'window_end_ms'];
+
+// "outcome: – → fail; notes: '' → 'checked'": what an edit changed.
+export function describeChange(before, after) {
+  if (!before || !after) return '';
+  const show = (v) => (v === null || v === undefined || v === '' ? '–' : Array.isArray(v) ? v.join(', ') || '–' : String(v));
+  const out = [];
+  const time = (k, v) => (v === null || v === undefined ? '–' : k.endsWith('_ms') ? formatTime(v) : show(v));
+  for (const k of TAG_FIELDS) {
+    if (k === 'qualifiers') {
+      const a = before.qualifiers || {};
+      const b = after.qualifiers || {};
+      for (const q of [...new Set([...Object.keys(a), ...Object.keys(b)])].sort()) {
+        if (a[q] !== b[q]) out.push(`${q}: ${show(a[q])} → ${show(b[q])}`);
+      }
+    } else if (JSON.stringify(before[k] ?? null) !== JSON.stringify(after[k] ?? null)) {
+      out.push(`${k}: ${time(k, before[k])} → ${time(k, after[k])}`);
+    }
+  }
+  return out.join('; ');
+}
 
 // "shift+s", "ctrl+1", "5": the normalised hotkey of a key event.
 export function hotkeyOf(event) {
@@ -100,6 +123,10 @@ export class TaggingPanel {
     const def = this.codes.get(code);
     const app = this.app;
     if (!app.match) return;
+    if (!app.player.hasSource) {
+      app.toast('this match has no video: tags need a video time (touchline tags match set-video)', true);
+      return;
+    }
     const t = Math.round(app.player.mediaTimeMs * 1000) / 1000;
     const button = this.buttons.get(code);
     if (button) {
@@ -129,6 +156,7 @@ export class TaggingPanel {
         }
         const stored = await api.addTag(app.match.id, tag);
         app.upsertTag(stored);
+        app.pushUndo({ kind: 'create', tagId: stored.id, revision: stored.revision });
         if (def && def.kind === 'duration') this.recording.set(code, stored);
         app.select(stored.id);
         app.toast(`${code} at ${formatTime(t)}`);
@@ -145,17 +173,6 @@ export class TaggingPanel {
     document.getElementById('recording').textContent = list.length ? `recording: ${list.join(', ')}` : '';
   }
 
-  editable(tag) {
-    const out = {
-      code: tag.code, start_ms: tag.start_ms, end_ms: tag.end_ms, qualifiers: { ...(tag.qualifiers || {}) },
-      players: [...(tag.players || [])], team: tag.team || '', notes: tag.notes || '',
-      x_m: tag.x_m ?? null, y_m: tag.y_m ?? null,
-      window_start_ms: tag.window_start_ms ?? null, window_end_ms: tag.window_end_ms ?? null,
-    };
-    if (tag.session_id !== undefined && tag.session_id >= 0) out.session_id = tag.session_id;
-    return out;
-  }
-
   // The clip window of `tag` moved to new start/end times, keeping the lead
   // and lag stamped when it was made (a tag without a window keeps none).
   windowFor(tag, start, end) {
@@ -165,22 +182,50 @@ export class TaggingPanel {
     return { window_start_ms: Math.max(0, start - lead), window_end_ms: end + lag };
   }
 
-  // Edits go out one at a time, each applied to the latest stored version,
-  // so a qualifier pick and a pitch click in quick succession both survive.
-  save(tag, changes) {
+  // Every edit is a merge patch of only the fields it changes (PATCH,
+  // RFC 7396), sent with the revision it was made on. Edits go out one at a
+  // time. A 409 means someone else changed the tag first: when they touched
+  // none of the fields of this edit it is sent again on their version;
+  // otherwise theirs stays, the panel shows it, and the analyst is told.
+  save(tag, patch, { undoable = true } = {}) {
     const run = async () => {
-      const latest = this.app.tags.get(tag.id) || tag;
-      try {
-        const stored = await api.updateTag(tag.id, { ...this.editable(latest), ...changes, analyst: this.app.analyst });
-        this.app.upsertTag(stored);
-        return stored;
-      } catch (e) {
-        this.app.toast(`could not save: ${e.message}`, true);
-        return null;
+      const app = this.app;
+      let base = app.tags.get(tag.id) || tag;
+      for (let attempt = 0; attempt < 3; ++attempt) {
+        try {
+          const stored = await api.patchTag(tag.id, { ...patch, analyst: app.analyst, revision: base.revision });
+          app.upsertTag(stored);
+          if (undoable) app.pushUndo({ kind: 'update', tagId: stored.id, revision: stored.revision });
+          this.refreshSelected(stored.id);
+          return stored;
+        } catch (e) {
+          if (e.status === 409 && e.body && e.body.tag) {
+            const current = e.body.tag;
+            app.upsertTag(current);
+            const clash = Object.keys(patch).some((k) => (k === 'qualifiers'
+              ? Object.keys(patch.qualifiers || {}).some((q) => (base.qualifiers || {})[q] !== (current.qualifiers || {})[q])
+              : JSON.stringify(base[k] ?? null) !== JSON.stringify(current[k] ?? null)));
+            if (!clash) { base = current; continue; }
+            this.refreshSelected(current.id);
+            app.toast(`tag #${tag.id} was changed meanwhile (now revision ${current.revision}); check and edit again`, true);
+            return null;
+          }
+          app.toast(`could not save: ${e.message}`, true);
+          this.refreshSelected(tag.id);
+          return null;
+        }
       }
+      return null;
     };
     this.saveChain = (this.saveChain || Promise.resolve()).then(run, run);
     return this.saveChain;
+  }
+
+  // Re-renders the panels of the selected tag after its stored version changed.
+  refreshSelected(id) {
+    if (this.app.selectedId !== id) return;
+    this.renderQualifiers();
+    this.renderEditor({ keepFocused: true });
   }
 
   onPitchClick(event) {
@@ -189,14 +234,20 @@ export class TaggingPanel {
     p.x_m = Math.round(p.x_m * 10) / 10;
     p.y_m = Math.round(p.y_m * 10) / 10;
     const tag = this.app.selectedTag();
-    if (tag) this.save(tag, p);
-    else this.pendingLocation = p;
+    if (tag) {
+      this.shownLocation = { id: tag.id, ...p };  // Shown at once; the stored tag follows.
+      this.save(tag, p);
+    } else {
+      this.pendingLocation = p;
+    }
     this.renderLocation();
   }
 
   renderLocation() {
     const tag = this.app.selectedTag();
-    const loc = tag && tag.x_m !== null && tag.x_m !== undefined ? tag : this.pendingLocation;
+    const shown = this.shownLocation && tag && this.shownLocation.id === tag.id ? this.shownLocation : null;
+    if (shown && tag.x_m === shown.x_m && tag.y_m === shown.y_m) this.shownLocation = null;
+    const loc = shown || (tag && tag.x_m !== null && tag.x_m !== undefined ? tag : (tag ? null : this.pendingLocation));
     this.pitch.clear();
     const text = document.getElementById('location');
     if (loc && loc.x_m !== null && loc.x_m !== undefined) {
@@ -237,10 +288,12 @@ export class TaggingPanel {
       input.dataset.qualifier = name;
       input.value = (tag.qualifiers || {})[name] || '';
       input.addEventListener('change', () => {
-        const qualifiers = { ...(tag.qualifiers || {}) };
-        if (input.value) qualifiers[name] = input.value; else delete qualifiers[name];
-        this.save(this.app.selectedTag() || tag, { qualifiers });
+        // One qualifier only: the merge patch keeps every other one.
+        this.save(tag, { qualifiers: { [name]: input.value || null } });
       });
+      if (input.tagName === 'INPUT') {
+        input.addEventListener('keydown', (e) => { if (e.key === 'Enter') { e.preventDefault(); input.blur(); } });
+      }
       label.appendChild(input);
       box.appendChild(label);
     }
@@ -248,38 +301,58 @@ export class TaggingPanel {
     this.renderLocation();
   }
 
-  renderEditor() {
+  renderEditor({ keepFocused = false } = {}) {
     const tag = this.app.selectedTag();
     const editor = document.getElementById('editor');
     editor.hidden = !tag;
-    document.getElementById('history').replaceChildren();
+    if (!keepFocused) document.getElementById('history').replaceChildren();
     if (!tag) return;
+    // A field the analyst is typing in keeps what they typed.
+    const set = (id, value) => {
+      const el = document.getElementById(id);
+      if (!(keepFocused && document.activeElement === el)) el.value = value;
+    };
     document.getElementById('editor-id').textContent = `#${tag.id} by ${tag.analyst}`;
     const select = document.getElementById('edit-code');
     if (![...select.options].some((o) => o.value === tag.code)) select.appendChild(new Option(tag.code, tag.code));
-    select.value = tag.code;
-    document.getElementById('edit-start').value = tag.start_ms;
-    document.getElementById('edit-end').value = tag.end_ms;
-    document.getElementById('edit-team').value = tag.team || '';
-    document.getElementById('edit-players').value = (tag.players || []).join(', ');
-    document.getElementById('edit-notes').value = tag.notes || '';
+    set('edit-code', tag.code);
+    set('edit-start', formatTime(tag.start_ms));
+    set('edit-end', formatTime(tag.end_ms));
+    set('edit-team', tag.team || '');
+    set('edit-players', (tag.players || []).join(', '));
+    set('edit-notes', tag.notes || '');
   }
 
   async saveEditor() {
     const tag = this.app.selectedTag();
     if (!tag) return;
     const players = document.getElementById('edit-players').value.split(',').map((p) => p.trim()).filter(Boolean);
-    const start = Number(document.getElementById('edit-start').value);
-    const end = Number(document.getElementById('edit-end').value);
-    const stored = await this.save(tag, {
+    const start = parseTime(document.getElementById('edit-start').value);
+    const end = parseTime(document.getElementById('edit-end').value);
+    if (start === null || end === null) {
+      this.app.toast('start and end are times: mm:ss.mmm (or seconds)', true);
+      return;
+    }
+    // Only what differs from the tag as shown goes out, so a field someone
+    // else changed meanwhile is not overwritten by the old value.
+    const fields = {
       code: document.getElementById('edit-code').value,
-      start_ms: start,
-      end_ms: end,
-      ...this.windowFor(tag, start, end),
       team: document.getElementById('edit-team').value.trim(),
       players,
       notes: document.getElementById('edit-notes').value,
-    });
+    };
+    const patch = {};
+    for (const [k, v] of Object.entries(fields)) {
+      if (JSON.stringify(v) !== JSON.stringify(k === 'players' ? (tag.players || []) : (tag[k] ?? ''))) patch[k] = v;
+    }
+    // The form shows times to the ms: an unchanged field keeps the exact stored time.
+    const startMs = formatTime(start) === formatTime(tag.start_ms) ? tag.start_ms : start;
+    const endMs = formatTime(end) === formatTime(tag.end_ms) ? tag.end_ms : end;
+    if (startMs !== tag.start_ms || endMs !== tag.end_ms) {
+      Object.assign(patch, { start_ms: startMs, end_ms: endMs }, this.windowFor(tag, startMs, endMs));
+    }
+    if (Object.keys(patch).length === 0) { this.app.toast('nothing changed'); return; }
+    const stored = await this.save(tag, patch);
     if (stored) this.app.toast(`tag #${stored.id} saved`);
   }
 
@@ -292,7 +365,8 @@ export class TaggingPanel {
       this.renderRecording();
       this.app.removeTag(tag.id);
       this.app.select(null);
-      this.app.toast(`tag #${tag.id} deleted`);
+      this.app.pushUndo({ kind: 'delete', tagId: tag.id, analyst: tag.analyst });
+      this.app.toast(`tag #${tag.id} ${tag.code} deleted — Ctrl+Z (or Undo) brings it back`);
     } catch (e) {
       this.app.toast(`could not delete: ${e.message}`, true);
     }
@@ -307,8 +381,10 @@ export class TaggingPanel {
       const { history } = await api.history(tag.id);
       for (const h of history) {
         const li = document.createElement('li');
-        const after = h.after_json ? JSON.parse(h.after_json) : null;
-        li.textContent = `${h.at} ${h.kind} by ${h.editor || 'unknown'}${after ? `: ${after.code} @ ${formatTime(after.start_ms)}` : ''}`;
+        const shown = h.after || h.before;
+        const change = h.kind === 'update' ? describeChange(h.before, h.after) : '';
+        li.textContent = `${h.at.replace('T', ' ').replace(/\.\d+Z$/, 'Z')} ${h.kind} by ${h.editor || 'unknown'}` +
+          `${shown ? `: ${shown.code} @ ${formatTime(shown.start_ms)}` : ''}${change ? ` — ${change}` : ''}`;
         list.appendChild(li);
       }
     } catch (e) {

@@ -16,19 +16,36 @@ export class Timeline {
   constructor(app, container) {
     this.app = app;
     this.container = container;
-    this.windowS = 60;
+    this.windowS = 0;  // 0: fit the whole video (or, without one, all of the match's tags).
     document.getElementById('timeline-window').addEventListener('change', (e) => {
-      this.windowS = Number(e.target.value);
+      this.windowS = e.target.value === 'fit' ? 0 : Number(e.target.value);
       this.render();
+    });
+    this.seekBar = document.getElementById('seek');
+    this.seekBar.addEventListener('click', (e) => {
+      const r = this.seekBar.getBoundingClientRect();
+      const ms = ((e.clientX - r.left) / r.width) * this.extentMs();
+      const p = this.app.player;
+      p.stopReverse();
+      p.video.pause();
+      p.seekToFrame(this.app.clock.frameAt(Math.max(0, ms)));
     });
   }
 
-  range() {
+  // What "fit" shows: the video, or without one the span of the match's tags.
+  extentMs() {
     const duration = this.app.player.durationMs;
+    if (duration > 0 && this.app.player.hasSource) return duration;
+    let end = 0;
+    for (const t of this.app.tags.values()) end = Math.max(end, t.end_ms);
+    return Math.max(1000, end * 1.01 + 1000);
+  }
+
+  range() {
     // The range always holds the playhead: movePlayhead re-renders when it
     // leaves the range, and after a match switch the old video's time can lie
     // beyond the new one's duration (or its duration is not known yet).
-    if (this.windowS === 0 || duration === 0) return [0, Math.max(duration, this.app.player.mediaTimeMs, 1000)];
+    if (this.windowS === 0) return [0, Math.max(this.extentMs(), this.app.player.mediaTimeMs)];
     const w = this.windowS * 1000;
     const start = Math.floor(this.app.player.mediaTimeMs / w) * w;
     return [start, start + w];
@@ -101,13 +118,33 @@ export class Timeline {
     this.playhead.className = 'playhead';
     frag.appendChild(this.playhead);
     this.container.replaceChildren(frag);
+    this.renderSeekBar();
     this.movePlayhead();
+  }
+
+  // The scrub bar over the whole video with a mark for every tag of the match.
+  renderSeekBar() {
+    const extent = this.extentMs();
+    this.seekExtent = extent;
+    const frag = document.createDocumentFragment();
+    this.seekFill = document.createElement('div');
+    this.seekFill.className = 'seek-fill';
+    frag.appendChild(this.seekFill);
+    for (const t of this.app.tags.values()) {
+      const m = document.createElement('div');
+      m.className = `seek-mark${t.analyst === this.app.analyst ? ' mine' : ''}`;
+      m.style.left = `${(t.start_ms / extent) * 100}%`;
+      m.style.background = colourForCode(t.code);
+      frag.appendChild(m);
+    }
+    this.seekBar.replaceChildren(frag);
   }
 
   movePlayhead() {
     if (!this.playhead || !this.rangeShown) return;
     const [from, to] = this.rangeShown;
     const t = this.app.player.mediaTimeMs;
+    if (this.seekFill && this.seekExtent) this.seekFill.style.width = `${Math.min(100, (t / this.seekExtent) * 100)}%`;
     if (t < from || t > to) { this.render(); return; }
     const lane = this.container.querySelector('.lane');
     const offset = lane ? lane.offsetLeft : 90;

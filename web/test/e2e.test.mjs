@@ -184,9 +184,10 @@ describe('tagging', () => {
       await page.waitForFunction(() => document.querySelectorAll('[data-testid="lane-carol"] [data-testid="tag"]').length === 3);
       const total = (await h.api(server, TOKEN, 'GET', `/api/matches/${matchId}/tags`)).json.tags.length;
       await page.reload();
-      await page.waitForSelector('#code-buttons .code-btn');
+      // Wait for the page's own "rendered" mark, not just for some buttons.
+      await page.waitForFunction((id) => document.body.dataset.matchReady === String(id), matchId);
       await page.waitForFunction((n) => window.touchline.tags.size === n, total);
-      assert.equal(await page.locator('[data-testid="lane-carol"] [data-testid="tag"]').count(), 3);
+      await page.waitForFunction(() => document.querySelectorAll('[data-testid="lane-carol"] [data-testid="tag"]').length === 3);
       assert.equal(await page.textContent('#who'), 'signed in as carol');
 
       await server.stop();
@@ -440,6 +441,399 @@ describe('review', () => {
         assert.ok(text.includes('attacking.shot.open_play'), text);
         assert.ok(!text.includes('attacking.pass'), text);
       }
+    } finally {
+      await context.close();
+    }
+  });
+});
+
+// Issue 11: coding a full match. Each test covers one finding of the issue.
+describe('coding a match', () => {
+  let noVideoId;
+  const NO_VIDEO_TAGS = [30000, 1200000, 2700000, 4200000, 5340000];  // 0:30 .. 89:00.
+
+  before(async () => {
+    const m = await h.api(server, TOKEN, 'POST', '/api/matches', { name: 'No video match' });
+    assert.equal(m.status, 201, m.text);
+    noVideoId = m.json.id;
+    for (const start of NO_VIDEO_TAGS) {
+      const r = await h.api(server, TOKEN, 'POST', `/api/matches/${noVideoId}/tags`,
+        { analyst: 'metrica', code: 'attacking.pass.short', start_ms: start, end_ms: start + 2000 });
+      assert.equal(r.status, 201, r.text);
+    }
+  });
+
+  // Counts the tag POSTs the page makes (the fetch is issued synchronously in
+  // the key handler, so it is counted once keyboard.press has returned).
+  const countPosts = (page) => page.evaluate(() => {
+    window.tagPosts = 0;
+    const orig = window.fetch;
+    window.fetch = (url, opts) => {
+      if (opts && opts.method === 'POST' && String(url).includes('/tags')) window.tagPosts += 1;
+      return orig(url, opts);
+    };
+  });
+  const posts = (page) => page.evaluate(() => window.tagPosts);
+  const getTag = async (id) => (await h.api(server, TOKEN, 'GET', `/api/tags/${id}`)).json;
+  const makeTag = async (page, frame, key = '3') => {
+    await h.seekToFrame(page, frame);
+    const before = await page.evaluate(() => window.touchline.selectedId);
+    await page.keyboard.press(key);
+    await page.waitForFunction((b) => window.touchline.selectedId !== null && window.touchline.selectedId !== b, before);
+    return page.evaluate(() => window.touchline.selectedId);
+  };
+
+  test('finding 1: qualifiers, player and location each keep the others (PATCH merge)', async () => {
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
+    try {
+      const id = await makeTag(page, 60);
+      await page.selectOption('#qualifiers select[data-qualifier="outcome"]', 'success');
+      await waitFor(async () => (await getTag(id)).qualifiers.outcome === 'success', 'outcome saved');
+      await page.selectOption('#qualifiers select[data-qualifier="body_part"]', 'right_foot');
+      await waitFor(async () => (await getTag(id)).qualifiers.body_part === 'right_foot', 'body part saved');
+      await page.fill('#qualifiers input[data-qualifier="player"]', 'A7');
+      await page.keyboard.press('Enter');
+      const box = await page.locator('#mini-pitch svg').boundingBox();
+      await page.mouse.click(box.x + ((30 + 3) / 111) * box.width, box.y + ((20 + 3) / 74) * box.height);
+      const t = await waitFor(async () => {
+        const x = await getTag(id);
+        return x.qualifiers.player === 'A7' && x.x_m !== null ? x : null;
+      }, 'player and location saved');
+      assert.deepEqual(t.qualifiers, { outcome: 'success', body_part: 'right_foot', player: 'A7' });
+      // The menus show what is stored.
+      assert.equal(await page.inputValue('#qualifiers select[data-qualifier="outcome"]'), 'success');
+      assert.equal(await page.inputValue('#qualifiers select[data-qualifier="body_part"]'), 'right_foot');
+      // Another analyst's edit of another field in between is kept too.
+      const other = await h.api(server, TOKEN, 'PATCH', `/api/tags/${id}`, { analyst: 'erik', notes: 'from erik' });
+      assert.equal(other.status, 200, other.text);
+      await page.waitForFunction((tid) => window.touchline.tags.get(tid).notes === 'from erik', id);
+      await page.selectOption('#qualifiers select[data-qualifier="pitch_zone"]', { index: 1 });
+      const final = await waitFor(async () => { const x = await getTag(id); return x.qualifiers.pitch_zone ? x : null; }, 'zone saved');
+      assert.equal(final.notes, 'from erik');
+      assert.equal(Object.keys(final.qualifiers).length, 4);
+      const stale = await h.api(server, TOKEN, 'PATCH', `/api/tags/${id}`, { analyst: 'erik', notes: 'x', revision: t.revision });
+      assert.equal(stale.status, 409);
+      assert.equal(stale.json.tag.revision, final.revision);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('finding 6: history lines say who, when, which code and what changed', async () => {
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
+    try {
+      const id = await makeTag(page, 64);
+      await page.selectOption('#qualifiers select[data-qualifier="outcome"]', 'failure');
+      await waitFor(async () => (await getTag(id)).qualifiers.outcome === 'failure', 'outcome saved');
+      await page.click('#edit-history');
+      const line = page.locator('#history li', { hasText: 'update' });
+      await line.waitFor({ timeout: 5000 }).catch(async (e) => { throw new Error(`${e.message}: ${await page.textContent('#history')}`); });
+      const text = await line.textContent();
+      assert.match(text, /by dora/);
+      assert.match(text, /attacking\.pass/);
+      assert.match(text, /outcome: – → failure/);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('finding 5: a match without video gives an empty player and a timeline over its tags', async () => {
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
+    try {
+      await page.selectOption('#match-select', String(noVideoId));
+      await page.waitForFunction((id) => window.touchline.match && window.touchline.match.id === id &&
+        document.body.dataset.matchReady === String(id), noVideoId);
+      assert.equal(await page.isVisible('#no-video'), true);
+      // An empty player: no source, nothing loaded (HAVE_NOTHING, NETWORK_EMPTY), no duration.
+      assert.deepEqual(await page.evaluate(() => {
+        const v = document.getElementById('video');
+        return [v.getAttribute('src'), v.readyState, v.networkState, Number.isNaN(v.duration)];
+      }), [null, 0, 0, true]);
+      await countPosts(page);
+      await page.keyboard.press(' ');
+      await page.keyboard.press('1');
+      assert.equal(await posts(page), 0, 'a hotkey tagged a match that has no video');
+      assert.match(await page.textContent('#toast'), /no video/);
+      assert.equal(await page.evaluate(() => document.getElementById('video').paused), true);
+      // Every tag can be reached on the timeline (it spans the match's tags).
+      assert.equal(await page.inputValue('#timeline-window'), 'fit');
+      assert.equal(await page.locator('[data-testid="lane-metrica"] [data-testid="tag"]').count(), NO_VIDEO_TAGS.length);
+      await page.locator('[data-testid="lane-metrica"] [data-testid="tag"]').nth(3).click();
+      await page.waitForSelector('#editor:not([hidden])');
+      assert.equal(await page.inputValue('#edit-start'), '70:00.000');
+      // A 1 min window pages to where the analyst clicks (no video time needed).
+      await page.selectOption('#timeline-window', '60');
+      assert.equal(await page.locator('[data-testid="lane-metrica"] [data-testid="tag"]').count(), 1);
+      await page.fill('#edit-notes', 'checked');
+      await page.click('#edit-save');
+      const id = await page.evaluate(() => window.touchline.selectedId);
+      await waitFor(async () => (await getTag(id)).notes === 'checked', 'edit saved');
+      assert.equal((await getTag(id)).start_ms, 4200000);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('finding 8: hotkeys tag only in the Tag view; Delete can be undone', async () => {
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
+    try {
+      await h.seekToFrame(page, 70);
+      await countPosts(page);
+      await page.click('.tab[data-view="query"]');
+      await page.keyboard.press('1');
+      await page.click('.tab[data-view="agreement"]');
+      await page.keyboard.press('1');
+      assert.equal(await posts(page), 0, 'a hotkey tagged outside the Tag view');
+      await page.click('.tab[data-view="tag"]');
+      const id = await makeTag(page, 70, '1');
+      const made = await getTag(id);
+      await page.keyboard.press('Delete');
+      await waitFor(async () => (await h.api(server, TOKEN, 'GET', `/api/tags/${id}`)).status === 404, 'deleted');
+      await page.waitForFunction(() => /undo/i.test(document.getElementById('toast').textContent));
+      await page.keyboard.press('Control+z');
+      const back = await waitFor(async () => {
+        const all = (await h.api(server, TOKEN, 'GET', `/api/matches/${matchId}/tags?analyst=dora`)).json.tags;
+        return all.find((t) => t.start_ms === made.start_ms && t.code === made.code);
+      }, 'the deleted tag restored');
+      await page.waitForFunction((tid) => window.touchline.tags.has(tid), back.id);
+      // Undo of an edit puts the old value back.
+      await page.evaluate((tid) => window.touchline.select(tid), back.id);
+      await page.fill('#edit-notes', 'oops');
+      await page.click('#edit-save');
+      await waitFor(async () => (await getTag(back.id)).notes === 'oops', 'edit saved');
+      await page.click('#edit-undo');
+      await waitFor(async () => (await getTag(back.id)).notes === '', 'edit undone');
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('finding 2: menus give the keys back, text fields keep them, focus is shown', async () => {
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
+    try {
+      await makeTag(page, 80);
+      await countPosts(page);
+      const zone = page.locator('#qualifiers select[data-qualifier="pitch_zone"]');
+      const outcome = page.locator('#qualifiers select[data-qualifier="outcome"]');
+      await outcome.focus();
+      assert.match(await page.textContent('#key-status'), /menu/);
+      await page.keyboard.press('ArrowDown');  // Chooses a value: keys go back to the player.
+      await page.waitForFunction(() => document.activeElement === document.body || !document.activeElement.matches('select'));
+      const chosen = await outcome.inputValue();
+      assert.notEqual(chosen, '');
+      await page.keyboard.press('ArrowRight');
+      await page.waitForFunction(() => window.touchline.player.frame === 81);
+      await page.keyboard.press('m');
+      assert.equal(await zone.inputValue(), '');
+      assert.equal(await outcome.inputValue(), chosen);
+      // Even with a menu still focused, player keys act (and the menu keeps its value).
+      await page.locator('#speed').focus();
+      await page.keyboard.press('.');
+      await page.waitForFunction(() => window.touchline.player.frame === 82);
+      await page.keyboard.press('1');
+      assert.equal(await posts(page), 1, 'a code hotkey with the speed menu focused');
+      assert.equal(await page.inputValue('#speed'), '1');
+      await page.keyboard.press(' ');
+      await page.waitForFunction(() => !document.getElementById('video').paused);
+      await page.keyboard.press(' ');
+      await page.waitForFunction(() => document.getElementById('video').paused);
+      // Typing in a text field types; Escape gives the keys back.
+      await page.waitForFunction(() => window.touchline.selectedId !== null && document.querySelector('#qualifiers input[data-qualifier="player"]'));
+      const player = page.locator('#qualifiers input[data-qualifier="player"]');
+      await player.focus();
+      assert.match(await page.textContent('#key-status'), /typing/);
+      await page.keyboard.type('1q');
+      assert.equal(await player.inputValue(), '1q');
+      assert.equal(await posts(page), 1);
+      await page.keyboard.press('Escape');
+      assert.match(await page.textContent('#key-status'), /player and codes/);
+      // A visible focus ring on keyboard focus.
+      await page.keyboard.press('Tab');
+      const ring = await page.evaluate(() => {
+        const s = getComputedStyle(document.activeElement);
+        return [s.outlineStyle, parseFloat(s.outlineWidth)];
+      });
+      assert.notEqual(ring[0], 'none');
+      assert.ok(ring[1] >= 2, `outline ${ring}`);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('finding 3: a pitch click shows at once; video, codes, qualifiers and pitch fit 1280x720', async () => {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+    const page = await context.newPage();
+    try {
+      const url = new URL(server.url);
+      url.searchParams.set('token', TOKEN);
+      url.searchParams.set('match', matchId);
+      await page.goto(url.href);
+      await page.fill('#sign-in-name', 'dora');
+      await page.click('#sign-in-submit');
+      await page.waitForSelector('#code-buttons .code-btn');
+      await h.waitForVideo(page);
+      await makeTag(page, 90);
+      const box = await page.locator('#mini-pitch svg').boundingBox();
+      await page.mouse.click(box.x + ((52.5 + 3) / 111) * box.width, box.y + ((34 + 3) / 74) * box.height);
+      await page.waitForSelector('[data-testid="location-dot"]', { timeout: 3000 });
+      assert.match(await page.textContent('#location'), /x 52\.\d m, y 3[34]\.\d m/);
+      for (const sel of ['#video', '#code-buttons', '#qualifiers', '#mini-pitch svg', '#timeline']) {
+        const b = await page.locator(sel).boundingBox();
+        assert.ok(b && b.y >= 0 && b.y + Math.min(b.height, 40) <= 720, `${sel} starts below the fold: ${JSON.stringify(b)}`);
+      }
+      const pitch = await page.locator('#mini-pitch svg').boundingBox();
+      assert.ok(pitch.y + pitch.height <= 720, `mini pitch cut off: ${JSON.stringify(pitch)}`);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('finding 4 and 10: a clip window past the end of the video finishes the playlist; "1 hit"', async () => {
+    const m = await h.api(server, TOKEN, 'POST', '/api/matches', { name: 'Late clip', video_path: 'clip.mp4' });
+    const late = await h.api(server, TOKEN, 'POST', `/api/matches/${m.json.id}/tags`,
+      { analyst: 'dora', code: 'attacking.shot.open_play', start_ms: 7600, end_ms: 7600 });
+    assert.equal(late.status, 201, late.text);
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId: m.json.id });
+    try {
+      await page.click('.tab[data-view="query"]');
+      await page.fill('#query-text', 'code ^= attacking.shot');
+      await page.click('#query-run');
+      await page.waitForSelector('[data-testid="query-hit"]');
+      assert.equal(await page.textContent('#query-status'), '1 hit');
+      const shot = schema.codes.find((c) => c.code === 'attacking.shot.open_play');
+      const lead = (shot.lead_s ?? schema.default_lead_s) * 1000;
+      // The clip window is clamped to the 8 s video.
+      const clock = (ms) => `${String(Math.floor(ms / 60000)).padStart(2, '0')}:${String(Math.floor((ms % 60000) / 1000)).padStart(2, '0')}.${String(ms % 1000).padStart(3, '0')}`;
+      const hitText = await page.textContent('[data-testid="query-hit"]');
+      assert.ok(hitText.endsWith(`(clip ${clock(Math.max(0, 7600 - lead))}–00:08.000)`), hitText);
+      await page.selectOption('#speed', '4');
+      await page.click('#query-play');
+      await page.waitForFunction(() => document.getElementById('query-status').textContent.startsWith('playing'));
+      await page.waitForFunction(() => document.getElementById('query-status').textContent === '1 hit' &&
+        document.getElementById('query-stop').disabled, null, { timeout: 15000 });
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('finding 9: `tags match add` registers a match the open page lists without a reload', async () => {
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
+    try {
+      const run = (...args) => {
+        const r = spawnSync(h.touchlineBinary(), ['tags', 'match', ...args, '--db', db], { encoding: 'utf8' });
+        assert.equal(r.status, 0, r.stderr);
+        return r.stdout;
+      };
+      const added = JSON.parse(run('add', '--id', 'CLI match', '--video', 'nopose.mp4', '--fps', '25', '--home', 'Reds', '--away', 'Blues'));
+      assert.equal(added.name, 'CLI match');
+      await page.waitForSelector('#match-select option:has-text("CLI match")', { state: 'attached', timeout: 8000 });
+      const listed = JSON.parse(run('list', '--json')).matches.find((x) => x.name === 'CLI match');
+      assert.deepEqual([listed.video_path, listed.fps_hint, listed.home_team, listed.away_team], ['nopose.mp4', 25, 'Reds', 'Blues']);
+      run('set-video', '--id', 'CLI match', '--video', 'clip.mp4');
+      const api = (await h.api(server, TOKEN, 'GET', `/api/matches/${added.id}`)).json;
+      assert.equal(api.video_path, 'clip.mp4');
+      const bad = spawnSync(h.touchlineBinary(), ['tags', 'match', 'add', '--db', db, '--id', 'CLI match'], { encoding: 'utf8' });
+      assert.notEqual(bad.status, 0);
+      assert.match(bad.stderr, /already exists/);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('finding 7: seek bar with tags, go to time/frame, +-1 s/+-5 s, J/K/L, timeline fits the video', async () => {
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
+    try {
+      const n = await page.evaluate(() => window.touchline.tags.size);
+      await page.waitForFunction((k) => document.querySelectorAll('[data-testid="seek-bar"] .seek-mark').length === k, n);
+      const frameIs = (f) => page.waitForFunction((x) => window.touchline.player.frame === x &&
+        document.getElementById('frame-number').textContent === String(x), f);
+      await page.fill('#goto', '00:05.000');
+      await page.keyboard.press('Enter');
+      await frameIs(125);
+      await page.fill('#goto', 'f50');
+      await page.keyboard.press('Enter');
+      await frameIs(50);
+      await page.keyboard.press('Shift+ArrowRight');
+      await frameIs(75);
+      await page.keyboard.press('Control+ArrowRight');
+      await frameIs(199);  // 75 + 125 is past the last frame: clamped.
+      await page.keyboard.press('Shift+ArrowLeft');
+      await page.keyboard.press('Shift+ArrowLeft');
+      await frameIs(149);
+      await page.keyboard.press('Control+ArrowLeft');
+      await frameIs(24);
+      // Seek bar click: the middle of the bar is the middle of the video.
+      const bar = await page.locator('[data-testid="seek-bar"]').boundingBox();
+      await page.mouse.click(bar.x + bar.width / 2, bar.y + bar.height / 2);
+      await page.waitForFunction(() => Math.abs(window.touchline.player.mediaTimeMs - 4000) < 100);
+      await page.keyboard.press('l');
+      await page.waitForFunction(() => !document.getElementById('video').paused);
+      await page.keyboard.press('k');
+      await page.waitForFunction(() => document.getElementById('video').paused);
+      const t0 = await page.evaluate(() => window.touchline.player.mediaTimeMs);
+      await page.keyboard.press('j');
+      await page.waitForFunction((t) => window.touchline.player.mediaTimeMs < t - 300, t0);
+      await page.keyboard.press('k');
+      await page.waitForFunction(() => !window.touchline.player.reversing);
+      // The default timeline window fits the video.
+      assert.equal(await page.inputValue('#timeline-window'), 'fit');
+      const [from, to] = await page.evaluate(() => window.touchline.timeline.rangeShown);
+      assert.equal(from, 0);
+      assert.ok(Math.abs(to - 8000) < 100, `fit range ends at ${to}`);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('finding 10: agreement explains undefined kappa and lists only codes below 1', async () => {
+    const m = await h.api(server, TOKEN, 'POST', '/api/matches', { name: 'All agree', video_path: 'clip.mp4' });
+    for (const [analyst, code, start] of [['alice', 'attacking.pass.short', 1000], ['bob', 'attacking.pass.short', 1100],
+      ['alice', 'attacking.pass.long', 4000], ['bob', 'attacking.pass.medium', 4050],
+      ['alice', 'attacking.shot.open_play', 6000], ['bob', 'attacking.shot.open_play', 6100]]) {
+      assert.equal((await h.api(server, TOKEN, 'POST', `/api/matches/${m.json.id}/tags`, { analyst, code, start_ms: start })).status, 201);
+    }
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'alice', { matchId: m.json.id });
+    try {
+      await page.click('.tab[data-view="agreement"]');
+      await page.click('#agreement-run');
+      await page.waitForSelector('[data-testid="agreement-levels"]');
+      // Level 1: every event is "attacking" for both: no variation, kappa undefined.
+      assert.equal(await page.textContent('[data-key="level-1-kappa"]'), 'n/a');
+      assert.match(await page.textContent('[data-testid="agreement-levels"]'), /all \d+ events agree/);
+      const worst = await page.textContent('[data-testid="agreement-worst"]');
+      assert.ok(!worst.includes('attacking.shot.open_play'), worst);
+      assert.ok(worst.includes('attacking.pass.long') || worst.includes('attacking.pass.medium'), worst);
+      // Start and end are edited as times, not raw milliseconds.
+      await page.click('.tab[data-view="tag"]');
+      await page.locator('[data-testid="lane-alice"] [data-testid="tag"]').first().click();
+      assert.equal(await page.inputValue('#edit-start'), '00:01.000');
+      const labels = await page.locator('#editor label').allTextContents();
+      assert.ok(!labels.some((l) => l.trim() === 'Players'), `${labels}`);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('finding 10: team colours from summary.json that look alike are replaced by a contrasting pair', async () => {
+    fs.mkdirSync(path.join(media, 'kits'), { recursive: true });
+    fs.copyFileSync(path.join(media, 'clip.mp4'), path.join(media, 'kits.mp4'));
+    h.writeTracks(path.join(media, 'kits', 'tracks.csv'));
+    fs.writeFileSync(path.join(media, 'kits', 'summary.json'), JSON.stringify({
+      teams: { A: { color_bgr: [96, 128, 112] }, B: { color_bgr: [104, 122, 118] } },
+    }));
+    const m = await h.api(server, TOKEN, 'POST', '/api/matches', { name: 'Grey kits', video_path: 'kits.mp4' });
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'alice', { matchId: m.json.id });
+    try {
+      await page.waitForFunction(() => window.touchline.overlay.analysis !== null);
+      const [a, b] = await page.evaluate(() => ['A', 'B'].map((t) => {
+        const c = document.createElement('canvas').getContext('2d');
+        c.fillStyle = window.touchline.overlay.colours[t];
+        c.fillRect(0, 0, 1, 1);
+        return Array.from(c.getImageData(0, 0, 1, 1).data.slice(0, 3));
+      }));
+      const dist = Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+      assert.ok(dist > 150, `team colours ${a} and ${b} look alike`);
+      assert.equal(await page.locator('[data-testid="kit-swatch"]').count(), 2);
     } finally {
       await context.close();
     }

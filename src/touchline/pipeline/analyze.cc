@@ -174,7 +174,17 @@ RenderStyle StyleFor(const std::optional<TeamModel>& model) {
   // Officials in magenta: a colour almost no kit uses.
   style.referee_bgr = cv::Scalar(255, 0, 255);
   if (model) {
-    style.team_bgr = {DisplayColor(model->team_lab[0]), DisplayColor(model->team_lab[1])};
+    const cv::Scalar a = DisplayColor(model->team_lab[0]);
+    const cv::Scalar b = DisplayColor(model->team_lab[1]);
+    // Two kits that look alike on screen (grey-green shirts on grass) would
+    // make the teams indistinguishable: draw a fixed contrasting pair then
+    // (red / blue, as the web overlay does; summary.json keeps the kit colours).
+    constexpr double kMinDistance = 120;
+    if (cv::norm(a - b) < kMinDistance) {
+      style.team_bgr = {cv::Scalar(70, 57, 230), cv::Scalar(255, 134, 58)};
+    } else {
+      style.team_bgr = {a, b};
+    }
   }
   return style;
 }
