@@ -46,9 +46,20 @@ Result<PoseStageResult> RunPoseStage(const std::string& video, const std::filesy
     TL_ASSIGN_OR_RETURN(auto next, reader.Next());
     if (!next) break;
     const auto& [record, rows] = *next;
-    TL_ASSIGN_OR_RETURN(auto frame, source->Next());
+    // frames.csv lists the frames the first pass processed; a second decode
+    // of the same file gives the same frames, but they are matched by index
+    // so that a mismatch is an error, never poses taken from the wrong frame.
+    std::optional<Frame> frame;
+    while (true) {
+      TL_ASSIGN_OR_RETURN(frame, source->Next());
+      if (!frame || frame->index >= record.frame) break;
+    }
     if (!frame)
       return IoError(fmt::format("'{}' ended before frame {} of tracks.csv", video, record.frame));
+    if (frame->index != record.frame) {
+      return IoError(fmt::format("'{}': decoding again gave frame {} where frames.csv has frame {}",
+                                 video, frame->index, record.frame));
+    }
     ++result.frames;
     if (record.image_from_pitch) {
       if (auto h = Homography::FromImageFromPitch(*record.image_from_pitch))
@@ -107,6 +118,10 @@ Result<PoseStageResult> RunPoseStage(const std::string& video, const std::filesy
   std::string bio_text = FormatBiomechanicsCsvHeader();
   for (const auto& s : result.biomechanics.samples) bio_text += FormatBiomechanicsCsvRow(s);
   TL_RETURN_IF_ERROR(WriteFileAtomic(dir / "biomechanics.csv", bio_text));
+  // summary.json needs the players and kicks, not the samples (as large as
+  // the poses themselves).
+  result.biomechanics.samples.clear();
+  result.biomechanics.samples.shrink_to_fit();
   LogInfo("pose: {} poses ({} reliable) on {} frames, {:.1f} ms per person; {} kicks",
           result.persons, result.reliable, result.frames_with_people,
           result.persons > 0 ? result.estimate_ms / result.persons : 0.0,

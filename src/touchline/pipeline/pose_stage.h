@@ -2,7 +2,10 @@
 // pose of every detected (not predicted) person row of the refined
 // tracks.csv, smooth each track's keypoints in time, and compute the
 // biomechanics; writes pose.csv and biomechanics.csv (doc/formats.md) and
-// returns what summary.json and the annotated video need.
+// returns what summary.json and the annotated video need. The poses of the
+// whole video are held in memory (~0.5 KB each; a 90-minute wide-shot match
+// has ~2 million person-frames), so the pass is meant for clips and
+// segments; see doc/cli.md.
 #pragma once
 
 #include <filesystem>
@@ -31,6 +34,7 @@ struct PoseStageOptions {
 
 struct PoseStageResult {
   std::vector<PoseKeypoints> poses;  // Smoothed, sorted by frame then track.
+  // Players and kicks; the samples are in biomechanics.csv (cleared here).
   BiomechanicsReport biomechanics;
   long long frames = 0;              // Frames decoded.
   long long frames_with_people = 0;  // Frames with at least one person row.
