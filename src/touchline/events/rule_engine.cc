@@ -105,6 +105,7 @@ class Engine {
     ctrl_.assign(n_, -1);
     ctrl_conf_.assign(n_, 0);
     fast_.assign(n_, false);
+    nearest_m_.assign(n_, INFINITY);
     const double h = o_.touch_window_s;
     std::vector<double> kink(n_, 0);
     std::vector<double> speed(n_, 0);  // Larger of the speeds just before and after.
@@ -130,6 +131,7 @@ class Engine {
           second_d = dist;
         }
       }
+      nearest_m_[i] = best_d;
       if (best < 0 || best_d > o_.control_radius_m) continue;
       // The larger of the two one-sided speeds: smoothing across a touch that
       // reverses the ball would make a fast ball look slow.
@@ -208,7 +210,8 @@ class Engine {
           alive_[i] = true;
           continue;
         }
-        if (Outside(*b, o_.out_margin_m) && ctrl_[i] < 0) {
+        // A ball held outside (a throw-in about to be taken) is not out again.
+        if (Outside(*b, o_.out_margin_m) && nearest_m_[i] > o_.control_radius_m) {
           DeadBall dead{i, n_, DeadReason::kOutTouchline, *b, T(i), F(i).frame, 0};
           // The crossing point: where the straight path from the last
           // inside sighting meets the line.
@@ -217,7 +220,7 @@ class Engine {
             const Vec p = *Ball(*last_seen);
             double t_best = 1;
             auto clip = [&](double from, double to, double line) {
-              if ((from - line) * (to - line) < 0) {
+              if ((from - line) * (to - line) <= 0 && from != to) {
                 t_best = std::min(t_best, (line - from) / (to - from));
               }
             };
@@ -379,20 +382,25 @@ class Engine {
                             std::abs(end.y - W() / 2) <= kPenaltyAreaHalfWidthM;
     const bool start_final_third = std::abs(start.x - gx) <= L() / 3;
     if (wide_start && end_in_box && start_final_third) return PassType::kCross;
-    // Through ball: forward, long enough, received goal-side of every
-    // outfield opponent (at the moment of reception).
+    // Through ball: forward, long enough, past a back line: at least two
+    // outfield opponents goal-side of the ball at the kick, and the ball
+    // received goal-side of every outfield opponent.
     const double forward = gx > L() / 2 ? end.x - start.x : start.x - end.x;
     if (forward >= o_.through_ball_min_m) {
+      auto goal_side = [&](double x, double of) { return gx > L() / 2 ? x > of : x < of; };
+      int line = 0;
+      for (const auto& p : F(from.last).players) {
+        const PlayerInfo& info = Info(p.player);
+        if (info.team != team && info.role != PlayerRole::kGoalkeeper && goal_side(p.x_m, start.x))
+          ++line;
+      }
       bool beyond_all = true;
-      bool any = false;
       for (const auto& p : F(to.first).players) {
         const PlayerInfo& info = Info(p.player);
         if (info.team == team || info.role == PlayerRole::kGoalkeeper) continue;
-        any = true;
-        const double depth = gx > L() / 2 ? p.x_m - end.x : end.x - p.x_m;
-        if (depth > 0) beyond_all = false;
+        if (goal_side(p.x_m, end.x)) beyond_all = false;
       }
-      if (any && beyond_all) return PassType::kThroughBall;
+      if (line >= 2 && beyond_all) return PassType::kThroughBall;
     }
     return PassTypeForLength(std::hypot(end.x - start.x, end.y - start.y));
   }
@@ -593,6 +601,7 @@ class Engine {
   std::vector<int> ctrl_;
   std::vector<double> ctrl_conf_;
   std::vector<bool> fast_;
+  std::vector<double> nearest_m_;  // Distance from the ball to the nearest player.
   std::vector<bool> alive_;
   std::vector<DeadBall> dead_;
   std::vector<Segment> segments_;

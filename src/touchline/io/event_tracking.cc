@@ -46,24 +46,32 @@ Status Finalise(TrackingData& data) {
   return OkStatus();
 }
 
-// Goalkeeper of each team: the player whose mean x is nearest a goal line.
+// Goalkeeper of each team: the player who stands deepest, i.e. whose mean x
+// within each period is farthest from the halfway line (averaged over the
+// periods, since teams change ends).
 void InferGoalkeepers(TrackingData& data) {
-  std::vector<double> sum(data.players.size(), 0);
-  std::vector<int> count(data.players.size(), 0);
+  std::map<std::pair<int, int>, std::pair<double, int>> sums;  // (player, period) -> sum x, n.
   for (const auto& f : data.frames) {
     for (const auto& p : f.players) {
-      sum[static_cast<size_t>(p.player)] += p.x_m;
-      ++count[static_cast<size_t>(p.player)];
+      auto& s = sums[{p.player, f.period}];
+      s.first += p.x_m;
+      ++s.second;
     }
+  }
+  std::vector<double> depth(data.players.size(), 0);
+  std::vector<int> periods(data.players.size(), 0);
+  for (const auto& [key, s] : sums) {
+    depth[static_cast<size_t>(key.first)] += std::abs(s.first / s.second - data.pitch_length_m / 2);
+    ++periods[static_cast<size_t>(key.first)];
   }
   for (TeamSide team : {TeamSide::kHome, TeamSide::kAway}) {
     int best = -1;
     double best_depth = -1;
     for (size_t i = 0; i < data.players.size(); ++i) {
-      if (data.players[i].team != team || count[i] == 0) continue;
-      const double depth = std::abs(sum[i] / count[i] - data.pitch_length_m / 2);
-      if (depth > best_depth) {
-        best_depth = depth;
+      if (data.players[i].team != team || periods[i] == 0) continue;
+      const double d = depth[i] / periods[i];
+      if (d > best_depth) {
+        best_depth = d;
         best = static_cast<int>(i);
       }
     }

@@ -1,0 +1,86 @@
+// Whole-command tests of `touchline events` and `touchline eval events`
+// (needs the built binary): the Game 3 excerpt end to end with the JSON
+// report keys of issue 14, and the error paths (exit 1 naming the file,
+// exit 2 for bad flags).
+#include <gtest/gtest.h>
+
+#include "touchline/events/event.h"
+#include "touchline/testing/test_data.h"
+#include "touchline/util/file.h"
+#include "touchline/util/json.h"
+
+namespace touchline {
+namespace {
+
+using testing::RunTouchline;
+
+TEST(EventsCli, Game3EndToEnd) {
+  const auto dir = testing::RequireData("metrica-tracking-game3-excerpt");
+  const auto gt =
+      testing::RequireData("metrica-events/data/Sample_Game_3/Sample_Game_3_events.json");
+  const auto tmp = testing::TempDir();
+  auto r = RunTouchline("events --tracking " + (dir / "tracking.txt").string() + " --out " +
+                        (tmp / "events.json").string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto summary = ParseJson(r.out);
+  ASSERT_TRUE(summary) << r.out;
+  EXPECT_EQ((*summary)["frames"], 2100);
+  EXPECT_TRUE(std::filesystem::exists(tmp / "events.csv"));
+  auto events = events::ReadEventsJson(tmp / "events.json");
+  ASSERT_TRUE(events) << events.error().ToString();
+  EXPECT_GT(events->size(), 40u);
+  r = RunTouchline("eval events --gt " + gt.string() + " --gt-format metrica-json --pred " +
+                   (tmp / "events.json").string() + " --tolerance-s 1 --to-s 84 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = ParseJson(r.out);
+  ASSERT_TRUE(j) << r.out;
+  for (const char* type :
+       {"PASS", "CARRY", "RECOVERY", "BALL LOST", "CHALLENGE", "SET PIECE", "BALL OUT", "SHOT"}) {
+    ASSERT_TRUE((*j)["types"].contains(type)) << type;
+    for (const char* key : {"gt", "pred", "tp", "precision", "recall", "f1", "time_error_s"})
+      EXPECT_TRUE((*j)["types"][type].contains(key)) << type << " " << key;
+  }
+  EXPECT_EQ((*j)["types"]["PASS"]["gt"], 22);
+  EXPECT_EQ((*j)["types"]["CARRY"]["gt"], 25);
+  EXPECT_GE((*j)["types"]["PASS"]["f1"].get<double>(), 0.85);
+  EXPECT_GE((*j)["types"]["CARRY"]["f1"].get<double>(), 0.70);
+  EXPECT_TRUE((*j)["types"]["PASS"]["time_error_s"].contains("median"));
+  EXPECT_TRUE(j->contains("micro_f1"));
+  EXPECT_TRUE(j->contains("macro_f1"));
+  // Touchline events as ground truth: scoring a file against itself is perfect.
+  r = RunTouchline("eval events --gt " + (tmp / "events.json").string() +
+                   " --gt-format touchline --pred " + (tmp / "events.json").string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto self = ParseJson(r.out);
+  ASSERT_TRUE(self);
+  EXPECT_DOUBLE_EQ((*self)["micro_f1"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ((*self)["types"]["pass"]["f1"].get<double>(), 1.0);
+}
+
+TEST(EventsCli, InvalidInput) {
+  const auto tmp = testing::TempDir();
+  auto r = RunTouchline("events --tracking " + (tmp / "missing.txt").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("missing.txt"), std::string::npos) << r.err;
+  r = RunTouchline("events --tracking x --format tracab");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--format"), std::string::npos) << r.err;
+  r = RunTouchline("events");
+  EXPECT_EQ(r.exit_code, 2);
+  ASSERT_TRUE(WriteFileAtomic(tmp / "bad.json", "{\"format\": \"touchline-events\"}"));
+  r = RunTouchline("eval events --gt " + (tmp / "bad.json").string() +
+                   " --gt-format touchline --pred " + (tmp / "bad.json").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("bad.json"), std::string::npos) << r.err;
+  r = RunTouchline("eval events --gt a --gt-format sportscode --pred b");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--gt-format"), std::string::npos) << r.err;
+  // An events.csv that cannot be written is a clear error.
+  r = RunTouchline("events --tracking " +
+                   testing::RequireData("metrica-tracking-game3-excerpt/tracking.txt").string() +
+                   " --out " + (tmp / "bad.json").string() + " --csv /proc/no/events.csv");
+  EXPECT_EQ(r.exit_code, 1);
+}
+
+}  // namespace
+}  // namespace touchline

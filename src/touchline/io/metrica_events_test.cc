@@ -1,0 +1,128 @@
+// Metrica's Game 3 events as reference: the reader on the real file (the
+// 60 events of the tracking excerpt, by type as SOURCES.md counts them), bad
+// input, the vocabulary mapping, and the done-when check of issue 14: the
+// rule engine on the Game 3 tracking excerpt against the human events
+// (--tolerance-s 1): pass F1 >= 0.85, carry F1 >= 0.70.
+#include "touchline/io/metrica_events.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "touchline/events/rule_engine.h"
+#include "touchline/io/event_tracking.h"
+#include "touchline/metrics/event_eval.h"
+#include "touchline/testing/test_data.h"
+
+namespace touchline::io {
+namespace {
+
+std::vector<MetricaEvent> Game3() {
+  auto path = testing::RequireData("metrica-events/data/Sample_Game_3/Sample_Game_3_events.json");
+  auto ev = ReadMetricaEventsJsonFile(path);
+  EXPECT_TRUE(ev) << ev.error().ToString();
+  return ev ? *ev : std::vector<MetricaEvent>{};
+}
+
+TEST(MetricaEventsJson, Game3) {
+  auto all = Game3();
+  EXPECT_EQ(all.size(), 3620u);  // metrica-events/SOURCES.md.
+  std::map<std::string, int> counts;
+  for (const auto& e : all)
+    if (e.start_frame <= 2100) ++counts[e.type];
+  // metrica-tracking-game3-excerpt/SOURCES.md: 60 events in the span.
+  EXPECT_EQ(counts["CARRY"], 25);
+  EXPECT_EQ(counts["PASS"], 22);
+  EXPECT_EQ(counts["RECOVERY"], 4);
+  EXPECT_EQ(counts["BALL LOST"], 4);
+  EXPECT_EQ(counts["SET PIECE"], 2);
+  EXPECT_EQ(counts["CHALLENGE"], 2);
+  EXPECT_EQ(counts["BALL OUT"], 1);
+  const MetricaEvent& kickoff = all.front();
+  EXPECT_EQ(kickoff.type, "SET PIECE");
+  EXPECT_EQ(kickoff.subtype, "KICK OFF");
+  EXPECT_EQ(kickoff.start_frame, 361);
+  EXPECT_DOUBLE_EQ(kickoff.start_s, 14.44);
+  EXPECT_EQ(kickoff.from, "Player 10");
+  EXPECT_FALSE(kickoff.start_x);
+  EXPECT_EQ(all[33].subtype, "GROUND-LOST");  // Event 34: a challenge with two subtypes.
+}
+
+TEST(MetricaEventsJson, InvalidInput) {
+  auto check = [](std::string_view text, std::string_view needle) {
+    auto r = ParseMetricaEventsJsonFile(text, "ev.json");
+    ASSERT_FALSE(r) << text;
+    EXPECT_NE(r.error().message.find(needle), std::string::npos) << r.error().message;
+  };
+  check("[", "ev.json");
+  check(R"({"events": []})", "data");
+  check(R"({"data": {}})", "field 'data': expected an array");
+  check(R"({"data": [{"start": {"time": 1}, "end": {"time": 1}}]})", "data[0]: field 'type.name'");
+  check(R"({"data": [{"type": {"name": "PASS"}, "end": {"time": 1}}]})", "data[0]: field 'start'");
+  check(R"({"data": [{"type": {"name": "PASS"}, "start": {"frame": 1}, "end": {"time": 1}}]})",
+        "data[0].start");
+  check(
+      R"({"data": [{"type": {"name": "PASS"}, "start": {"time": 1, "frame": "x"}, "end": {"time": 1}}]})",
+      "field 'frame'");
+  check(
+      R"({"data": [{"type": {"name": "PASS"}, "subtypes": [3], "start": {"time": 1}, "end": {"time": 1}}]})",
+      "subtypes");
+}
+
+TEST(MetricaVocabulary, Mapping) {
+  using events::Event;
+  using events::EventType;
+  auto type_of = [](EventType t, events::Outcome o = events::Outcome::kNone) {
+    Event e;
+    e.type = t;
+    e.outcome = o;
+    return MetricaTypeOf(e);
+  };
+  EXPECT_EQ(type_of(EventType::kPass, events::Outcome::kSuccess), "PASS");
+  EXPECT_EQ(type_of(EventType::kPass, events::Outcome::kFailure), "BALL LOST");
+  EXPECT_EQ(type_of(EventType::kCarry), "CARRY");
+  EXPECT_EQ(type_of(EventType::kInterception), "RECOVERY");
+  EXPECT_EQ(type_of(EventType::kThrowIn), "SET PIECE");
+  EXPECT_EQ(type_of(EventType::kBallOut), "BALL OUT");
+  EXPECT_EQ(type_of(EventType::kGoal), std::nullopt);
+  // Every Touchline type maps to a scored Metrica type or to none.
+  const auto& scored = MetricaScoredTypes();
+  for (int i = 0; i < events::kNumEventTypes; ++i) {
+    auto m = type_of(static_cast<EventType>(i));
+    if (m) EXPECT_NE(std::find(scored.begin(), scored.end(), *m), scored.end()) << *m;
+  }
+}
+
+// Issue 14's done-when figures for the rules (bench/RESULTS.md has the run).
+// The thresholds were chosen on the excerpt's first 48 s (doc/events.md);
+// this scores the whole excerpt, start frame <= 2100.
+TEST(RulesOnGame3, PassAndCarryF1) {
+  const auto dir = testing::RequireData("metrica-tracking-game3-excerpt");
+  auto data = ReadMetricaEpts(dir / "tracking.txt", dir / "metadata.xml");
+  ASSERT_TRUE(data) << data.error().ToString();
+  auto detected = events::DetectEventsByRules(*data);
+  ASSERT_TRUE(detected) << detected.error().ToString();
+  std::vector<ScoredEvent> gt, pred;
+  for (const auto& e : Game3())
+    if (e.start_frame <= 2100) gt.push_back({e.type, e.start_s});
+  ASSERT_EQ(gt.size(), 60u);
+  for (const auto& e : detected->events)
+    if (auto t = MetricaTypeOf(e)) pred.push_back({*t, e.start_s});
+  EventEvalOptions options;
+  options.tolerance_s = 1.0;
+  options.types = MetricaScoredTypes();
+  auto report = EvaluateEvents(gt, pred, options);
+  ASSERT_TRUE(report);
+  EXPECT_GE(report->types["PASS"].f1, 0.85);
+  EXPECT_GE(report->types["CARRY"].f1, 0.70);
+  EXPECT_EQ(report->types["BALL OUT"].tp, 1);
+  EXPECT_EQ(report->types["SET PIECE"].tp, 2);  // Kick-off and throw-in.
+  // The throw-in is typed as one, by the away team.
+  bool throw_in = false;
+  for (const auto& e : detected->events)
+    throw_in |= e.type == events::EventType::kThrowIn && e.team == events::TeamSide::kAway;
+  EXPECT_TRUE(throw_in);
+}
+
+}  // namespace
+}  // namespace touchline::io
