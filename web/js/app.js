@@ -306,7 +306,7 @@ class App {
     this.tagging.recording.clear();
     this.tagging.renderRecording();
     this.select(null);
-    this.timeline.render();
+    this.timeline.renderNow();
     this.agreement.renderRaters();
     // Tests and scripts wait on this: the match's tags, schema and timeline are on screen.
     document.body.dataset.matchReady = String(id);
@@ -364,7 +364,7 @@ class App {
     this.selectedId = id;
     this.tagging.renderEditor();
     this.tagging.renderQualifiers();
-    this.timeline.render();
+    this.timeline.markSelected();
   }
 }
 

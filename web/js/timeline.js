@@ -21,7 +21,29 @@ export class Timeline {
       this.windowS = e.target.value === 'fit' ? 0 : Number(e.target.value);
       this.render();
     });
+    // One listener for every tag and lane (a full match has thousands of tags).
+    container.addEventListener('click', (e) => {
+      const tagEl = e.target.closest('.tag');
+      if (tagEl) {
+        const t = this.app.tags.get(Number(tagEl.dataset.tagId));
+        if (!t) return;
+        this.app.select(t.id);
+        this.app.player.video.pause();
+        this.app.player.seekMs(t.start_ms + 0.5);
+        return;
+      }
+      const lane = e.target.closest('.lane');
+      if (!lane || !this.rangeShown) return;
+      const [from, to] = this.rangeShown;
+      const r = lane.getBoundingClientRect();
+      this.app.player.seekMs(from + ((e.clientX - r.left) / r.width) * (to - from));
+    });
     this.seekBar = document.getElementById('seek');
+    this.seekCanvas = document.createElement('canvas');
+    this.seekCanvas.className = 'seek-marks';
+    this.seekFill = document.createElement('div');
+    this.seekFill.className = 'seek-fill';
+    this.seekBar.replaceChildren(this.seekFill, this.seekCanvas);
     this.seekBar.addEventListener('click', (e) => {
       const r = this.seekBar.getBoundingClientRect();
       const ms = ((e.clientX - r.left) / r.width) * this.extentMs();
@@ -57,7 +79,24 @@ export class Timeline {
     return [...names].filter(Boolean).sort((a, b) => (a === this.app.analyst ? -1 : b === this.app.analyst ? 1 : a.localeCompare(b)));
   }
 
+  // Renders once after the current task's changes (a new tag, its
+  // selection and a poll in one go cost one render, not three).
   render() {
+    if (this.renderQueued) return;
+    this.renderQueued = true;
+    queueMicrotask(() => { this.renderQueued = false; this.renderNow(); });
+  }
+
+  // The selection changed: only the two tags' classes change.
+  markSelected() {
+    for (const el of this.container.querySelectorAll('.tag.selected')) el.classList.remove('selected');
+    const id = this.app.selectedId;
+    if (id === null) return;
+    const el = this.container.querySelector(`.tag[data-tag-id="${id}"]`);
+    if (el) el.classList.add('selected');
+  }
+
+  renderNow() {
     const [from, to] = this.range();
     this.rangeShown = [from, to];
     const span = to - from;
@@ -100,18 +139,8 @@ export class Timeline {
         d.style.background = colourForCode(t.code);
         d.title = `${t.code} ${formatTime(t.start_ms)}${instant ? '' : `–${formatTime(t.end_ms)}`} (${t.analyst})`;
         if (!instant) d.textContent = t.code.split('.').pop();
-        d.addEventListener('click', (e) => {
-          e.stopPropagation();
-          this.app.select(t.id);
-          this.app.player.video.pause();
-          this.app.player.seekMs(t.start_ms + 0.5);
-        });
         lane.appendChild(d);
       }
-      lane.addEventListener('click', (e) => {
-        const r = lane.getBoundingClientRect();
-        this.app.player.seekMs(from + ((e.clientX - r.left) / r.width) * span);
-      });
       frag.appendChild(lane);
     }
     this.playhead = document.createElement('div');
@@ -122,22 +151,27 @@ export class Timeline {
     this.movePlayhead();
   }
 
-  // The scrub bar over the whole video with a mark for every tag of the match.
+  // The scrub bar over the whole video with a mark for every tag of the
+  // match (drawn on a canvas: thousands of marks cost a millisecond).
   renderSeekBar() {
     const extent = this.extentMs();
     this.seekExtent = extent;
-    const frag = document.createDocumentFragment();
-    this.seekFill = document.createElement('div');
-    this.seekFill.className = 'seek-fill';
-    frag.appendChild(this.seekFill);
+    const c = this.seekCanvas;
+    const w = Math.max(1, Math.round(this.seekBar.clientWidth * (window.devicePixelRatio || 1)));
+    const h = Math.max(1, Math.round(this.seekBar.clientHeight * (window.devicePixelRatio || 1)));
+    if (c.width !== w) c.width = w;
+    if (c.height !== h) c.height = h;
+    const ctx = c.getContext('2d');
+    ctx.clearRect(0, 0, w, h);
+    let n = 0;
     for (const t of this.app.tags.values()) {
-      const m = document.createElement('div');
-      m.className = `seek-mark${t.analyst === this.app.analyst ? ' mine' : ''}`;
-      m.style.left = `${(t.start_ms / extent) * 100}%`;
-      m.style.background = colourForCode(t.code);
-      frag.appendChild(m);
+      const x = Math.round((t.start_ms / extent) * w);
+      const mine = t.analyst === this.app.analyst;
+      ctx.fillStyle = colourForCode(t.code);
+      ctx.fillRect(x, mine ? 0 : Math.round(h * 0.2), Math.max(1, Math.round(w / 600)), mine ? h : Math.round(h * 0.6));
+      n += 1;
     }
-    this.seekBar.replaceChildren(frag);
+    this.seekBar.dataset.marks = String(n);
   }
 
   movePlayhead() {

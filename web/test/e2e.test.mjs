@@ -744,7 +744,7 @@ describe('coding a match', () => {
     const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
     try {
       const n = await page.evaluate(() => window.touchline.tags.size);
-      await page.waitForFunction((k) => document.querySelectorAll('[data-testid="seek-bar"] .seek-mark').length === k, n);
+      await page.waitForFunction((k) => document.querySelector('[data-testid="seek-bar"]').dataset.marks === String(k), n);
       const frameIs = (f) => page.waitForFunction((x) => window.touchline.player.frame === x &&
         document.getElementById('frame-number').textContent === String(x), f);
       await page.fill('#goto', '00:05.000');
