@@ -47,6 +47,20 @@ TEST(EventsCli, Game3EndToEnd) {
   EXPECT_TRUE((*j)["types"]["PASS"]["time_error_s"].contains("median"));
   EXPECT_TRUE(j->contains("micro_f1"));
   EXPECT_TRUE(j->contains("macro_f1"));
+  // Into the tag store as the analyst `auto`.
+  const std::string db = (tmp / "tags.db").string();
+  r = RunTouchline("tags init --db " + db);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunTouchline("tags import --db " + db + " --match game3 --format touchline-events --file " +
+                   (tmp / "events.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto imported = ParseJson(r.out);
+  ASSERT_TRUE(imported) << r.out;
+  EXPECT_EQ((*imported)["imported"].get<size_t>(), events->size());
+  r = RunTouchline("tags list --db " + db + " --match game3 --analyst auto");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("attacking.pass.short"), std::string::npos);
+  EXPECT_NE(r.out.find("events.throw_in"), std::string::npos);
   // Touchline events as ground truth: scoring a file against itself is perfect.
   r = RunTouchline("eval events --gt " + (tmp / "events.json").string() +
                    " --gt-format touchline --pred " + (tmp / "events.json").string() + " --json");

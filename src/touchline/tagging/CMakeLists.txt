@@ -1,1 +1,1 @@
-touchline_add_module(NAME tagging MODULES util math geometry track EXTERNAL SQLite::SQLite3 pugixml::pugixml)
+touchline_add_module(NAME tagging MODULES util math geometry track events EXTERNAL SQLite::SQLite3 pugixml::pugixml)

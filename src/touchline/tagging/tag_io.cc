@@ -12,6 +12,7 @@
 
 #include "touchline/util/csv.h"
 #include "touchline/util/file.h"
+#include "touchline/tagging/event_tags.h"
 #include "touchline/util/json.h"
 #include "touchline/util/strings.h"
 
@@ -27,6 +28,8 @@ std::string_view ToString(TagFileFormat format) {
       return "metrica-csv";
     case TagFileFormat::kMetricaJson:
       return "metrica-json";
+    case TagFileFormat::kTouchlineEvents:
+      return "touchline-events";
   }
   return "csv";
 }
@@ -36,6 +39,7 @@ std::optional<TagFileFormat> TagFileFormatFromString(std::string_view name) {
   if (name == "xml" || name == "sportscode") return TagFileFormat::kSportscodeXml;
   if (name == "metrica-csv") return TagFileFormat::kMetricaCsv;
   if (name == "metrica-json") return TagFileFormat::kMetricaJson;
+  if (name == "touchline-events") return TagFileFormat::kTouchlineEvents;
   return std::nullopt;
 }
 
@@ -544,6 +548,8 @@ Result<std::vector<ImportedTag>> ReadTagFile(const std::filesystem::path& path,
       return ParseMetricaEventsCsv(text, source, metrica);
     case TagFileFormat::kMetricaJson:
       return ParseMetricaEventsJson(text, source, metrica);
+    case TagFileFormat::kTouchlineEvents:
+      return ParseTouchlineEventsAsTags(text, source);
   }
   return Unsupported("unknown tag file format");
 }

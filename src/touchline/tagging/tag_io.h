@@ -17,7 +17,8 @@
 
 namespace touchline::tagging {
 
-enum class TagFileFormat { kCsv, kSportscodeXml, kMetricaCsv, kMetricaJson };
+// kTouchlineEvents: events.json of `touchline events` (tagging/event_tags.h).
+enum class TagFileFormat { kCsv, kSportscodeXml, kMetricaCsv, kMetricaJson, kTouchlineEvents };
 std::string_view ToString(TagFileFormat format);
 std::optional<TagFileFormat> TagFileFormatFromString(std::string_view name);
 
