@@ -350,12 +350,12 @@ class App {
 
   upsertTag(tag) {
     this.tags.set(tag.id, tag);
-    this.timeline.render();
+    this.timeline.updateTag(tag.id);
   }
 
   removeTag(id) {
     this.tags.delete(id);
-    this.timeline.render();
+    this.timeline.updateTag(id);
   }
 
   selectedTag() { return this.selectedId === null ? null : this.tags.get(this.selectedId) || null; }

@@ -26,6 +26,7 @@ export class QueryView {
     error.textContent = '';
     this.stop();
     if (!this.app.match) return;
+    document.getElementById('query-status').textContent = 'running…';
     try {
       const result = await api.query(this.app.match.id, this.where);
       this.hits = result.hits;

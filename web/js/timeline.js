@@ -87,6 +87,40 @@ export class Timeline {
     queueMicrotask(() => { this.renderQueued = false; this.renderNow(); });
   }
 
+  tagElement(t, from, to) {
+    const span = to - from;
+    const pct = (ms) => `${((ms - from) / span) * 100}%`;
+    const d = document.createElement('div');
+    const instant = t.end_ms <= t.start_ms;
+    d.className = `tag${instant ? ' instant' : ''}${t.id === this.app.selectedId ? ' selected' : ''}`;
+    d.dataset.tagId = t.id;
+    d.setAttribute('data-testid', 'tag');
+    d.style.left = pct(Math.max(t.start_ms, from));
+    if (!instant) d.style.width = `${((Math.min(t.end_ms, to) - Math.max(t.start_ms, from)) / span) * 100}%`;
+    d.style.background = colourForCode(t.code);
+    d.title = `${t.code} ${formatTime(t.start_ms)}${instant ? '' : `–${formatTime(t.end_ms)}`} (${t.analyst})`;
+    if (!instant) d.textContent = t.code.split('.').pop();
+    return d;
+  }
+
+  // One tag added, changed or removed: when the shown range and lanes stay
+  // the same only its element changes (a full match re-rendered on every
+  // press would cost a few hundred ms per tag).
+  updateTag(id) {
+    if (this.renderQueued || !this.rangeShown) { this.render(); return; }
+    const [from, to] = this.range();
+    if (from !== this.rangeShown[0] || to !== this.rangeShown[1]) { this.render(); return; }
+    const old = this.container.querySelector(`.tag[data-tag-id="${id}"]`);
+    const t = this.app.tags.get(id);
+    if (old) old.remove();
+    if (t && !(t.end_ms < from || t.start_ms > to)) {
+      const lane = [...this.container.querySelectorAll('.lane')].find((l) => l.dataset.analyst === t.analyst);
+      if (!lane) { this.render(); return; }
+      lane.appendChild(this.tagElement(t, from, to));
+    }
+    this.renderSeekBar();
+  }
+
   // The selection changed: only the two tags' classes change.
   markSelected() {
     for (const el of this.container.querySelectorAll('.tag.selected')) el.classList.remove('selected');
@@ -129,17 +163,7 @@ export class Timeline {
       lane.appendChild(label);
       for (const t of byAnalyst.get(name) || []) {
         if (t.end_ms < from || t.start_ms > to) continue;
-        const d = document.createElement('div');
-        const instant = t.end_ms <= t.start_ms;
-        d.className = `tag${instant ? ' instant' : ''}${t.id === this.app.selectedId ? ' selected' : ''}`;
-        d.dataset.tagId = t.id;
-        d.setAttribute('data-testid', 'tag');
-        d.style.left = pct(Math.max(t.start_ms, from));
-        if (!instant) d.style.width = `${((Math.min(t.end_ms, to) - Math.max(t.start_ms, from)) / span) * 100}%`;
-        d.style.background = colourForCode(t.code);
-        d.title = `${t.code} ${formatTime(t.start_ms)}${instant ? '' : `–${formatTime(t.end_ms)}`} (${t.analyst})`;
-        if (!instant) d.textContent = t.code.split('.').pop();
-        lane.appendChild(d);
+        lane.appendChild(this.tagElement(t, from, to));
       }
       frag.appendChild(lane);
     }
