@@ -97,6 +97,20 @@ class Engine {
     return INFINITY;
   }
 
+  // Velocity of `player` from the frames around i (zero when not seen).
+  Vec PlayerVelocity(size_t i, int player) const {
+    const size_t a = i > 0 ? i - 1 : i, b = i + 1 < n_ ? i + 1 : i;
+    const PlayerState* pa = nullptr;
+    const PlayerState* pb = nullptr;
+    for (const auto& s : F(a).players)
+      if (s.player == player) pa = &s;
+    for (const auto& s : F(b).players)
+      if (s.player == player) pb = &s;
+    const double dt = T(b) - T(a);
+    if (!pa || !pb || dt <= 0) return Vec{};
+    return Vec{(pb->x_m - pa->x_m) / dt, (pb->y_m - pa->y_m) / dt};
+  }
+
   // Touches are kinks of the ball path: local maxima of the change between
   // the velocity just before and just after a frame. Frames where the ball is
   // fast belong to a player only at such a touch; a slow ball belongs to the
@@ -108,13 +122,14 @@ class Engine {
     nearest_m_.assign(n_, INFINITY);
     const double h = o_.touch_window_s;
     std::vector<double> kink(n_, 0);
-    std::vector<double> speed(n_, 0);  // Larger of the speeds just before and after.
+    std::vector<Vec> before_v(n_), after_v(n_);  // One-sided ball velocities.
     for (size_t i = 0; i < n_; ++i) {
       if (!F(i).ball) continue;
       auto before = Velocity(i, T(i) - h, T(i));
       auto after = Velocity(i, T(i), T(i) + h);
       if (before && after) kink[i] = Norm(Vec{after->x - before->x, after->y - before->y});
-      speed[i] = std::max(before ? Norm(*before) : 0.0, after ? Norm(*after) : 0.0);
+      before_v[i] = before.value_or(after.value_or(Vec{}));
+      after_v[i] = after.value_or(before_v[i]);
     }
     for (size_t i = 0; i < n_; ++i) {
       auto b = Ball(i);
@@ -133,9 +148,14 @@ class Engine {
       }
       nearest_m_[i] = best_d;
       if (best < 0 || best_d > o_.control_radius_m) continue;
-      // The larger of the two one-sided speeds: smoothing across a touch that
-      // reverses the ball would make a fast ball look slow.
-      const bool fast = speed[i] > o_.flyby_speed_mps;
+      // Speed of the ball relative to the player (a ball at the feet of a
+      // sprinting player is not a fly-by), the larger of the two one-sided
+      // ones: smoothing across a touch that reverses the ball would make a
+      // fast ball look slow.
+      const Vec vp = PlayerVelocity(i, best);
+      const double relative = std::max(Norm(Vec{before_v[i].x - vp.x, before_v[i].y - vp.y}),
+                                       Norm(Vec{after_v[i].x - vp.x, after_v[i].y - vp.y}));
+      const bool fast = relative > o_.flyby_speed_mps;
       fast_[i] = fast;
       if (fast) {
         const bool touch = kink[i] >= o_.touch_velocity_change_mps &&
@@ -410,6 +430,12 @@ class Engine {
     summary_.events.push_back(std::move(e));
   }
 
+  // A set-piece taker who moves the ball 5 m or more dribbles on.
+  bool RestartDribbled(const Segment& s) const {
+    auto a = Ball(s.first), b = Ball(s.last);
+    return a && b && std::hypot(b->x - a->x, b->y - a->y) >= 5.0;
+  }
+
   void EmitRestart(const DeadBall& dead, const Segment& s, TeamSide last_touch,
                    bool has_last_touch) {
     const TeamSide team = Info(s.player).team;
@@ -445,7 +471,10 @@ class Engine {
         confidence = at_centre ? 0.8 : 0.6;
         break;
     }
-    Event e = Base(type, s.first, s.first, s.player);
+    // The set piece is taken when the ball leaves the taker: the end of his
+    // first segment, unless he dribbles on (then his first touch).
+    const size_t taken = RestartDribbled(s) ? s.first : s.last;
+    Event e = Base(type, taken, taken, s.player);
     Add(e, confidence);
   }
 
@@ -461,7 +490,7 @@ class Engine {
       // The taker's touch is the set piece, not a carry (Metrica logs none),
       // unless he dribbles on.
       const bool carry_long = T(s.last) - T(s.first) >= o_.min_carry_s;
-      if ((!restart && o_.carry_on_every_control) || carry_long) {
+      if (restart ? RestartDribbled(s) : (o_.carry_on_every_control || carry_long)) {
         Add(Base(EventType::kCarry, s.first, s.last, s.player), s.confidence);
       }
       const bool last = k + 1 == segments_.size();

@@ -151,7 +151,7 @@ TEST(RuleEngine, BallOutOverTouchlineThenThrowIn) {
   auto throws = OfType(events, EventType::kThrowIn);
   ASSERT_EQ(throws.size(), 1u);
   EXPECT_EQ(throws[0]->player, "A1");
-  EXPECT_NEAR(throws[0]->start_s, 4.0, 0.08);
+  EXPECT_NEAR(throws[0]->start_s, 5.0, 0.08);  // Taken when the ball leaves the taker.
   auto passes = OfType(events, EventType::kPass);
   ASSERT_EQ(passes.size(), 1u);
   EXPECT_EQ(passes[0]->receiver, "A2");

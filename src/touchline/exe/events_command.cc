@@ -8,10 +8,12 @@
 
 #include "touchline/events/event.h"
 #include "touchline/events/rule_engine.h"
+#include "touchline/events/synthetic_match.h"
 #include "touchline/exe/command.h"
 #include "touchline/io/event_tracking.h"
 #include "touchline/io/metrica_events.h"
 #include "touchline/metrics/event_eval.h"
+#include "touchline/track/tracking_table.h"
 #include "touchline/util/file.h"
 #include "touchline/util/json.h"
 
@@ -187,8 +189,84 @@ int RunEvalEvents(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+// tracks.csv rows of a synthetic match: players as tracks 1..22 (team A =
+// home), the ball as track 0, no image boxes.
+std::vector<TrackingRow> RowsOf(const events::TrackingData& d) {
+  std::vector<TrackingRow> rows;
+  for (const auto& f : d.frames) {
+    auto row = [&](track_id_t id, Role role, std::string team, double x, double y,
+                   std::optional<double> speed) {
+      TrackingRow r;
+      r.frame = f.frame;
+      r.time_ms = f.time_s * 1000.0;
+      r.track_id = id;
+      r.role = role;
+      r.team = std::move(team);
+      r.x_m = x;
+      r.y_m = y;
+      r.speed_mps = speed;
+      r.confidence = 1;
+      rows.push_back(std::move(r));
+    };
+    for (const auto& p : f.players) {
+      const auto& info = d.players[static_cast<size_t>(p.player)];
+      row(p.player + 1,
+          info.role == events::PlayerRole::kGoalkeeper ? Role::kGoalkeeper : Role::kPlayer,
+          info.team == events::TeamSide::kHome ? "A" : "B", p.x_m, p.y_m, p.speed_mps);
+    }
+    if (f.ball) row(0, Role::kBall, "", f.ball->x_m, f.ball->y_m, std::nullopt);
+  }
+  return rows;
+}
+
+int RunSynthMatch(const std::vector<std::string>& args) {
+  long long seed = 1;
+  std::string out;
+  events::SyntheticMatchOptions options;
+  FlagParser parser("touchline synth match --seed S --minutes M --out DIR",
+                    "Generates a seeded synthetic match: DIR/tracks.csv (players and ball in "
+                    "pitch metres, doc/formats.md) and DIR/events.json (its ground-truth "
+                    "events), for scoring event detectors (doc/events.md).");
+  parser.AddInt64("seed", &seed, "random seed (default 1); the same seed gives the same match");
+  parser.AddDouble("minutes", &options.minutes, "match clock to generate (default 5)");
+  parser.AddString("out", &out, "output folder", true);
+  int exit_code = kExitOk;
+  if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
+  options.seed = static_cast<std::uint64_t>(seed);
+  auto match = events::GenerateSyntheticMatch(options);
+  if (!match) return ReportError(match.error());
+  // Ground truth names players as tracks.csv does once read back.
+  std::map<std::string, std::string> id_of;
+  for (size_t i = 0; i < match->tracking.players.size(); ++i)
+    id_of[match->tracking.players[i].id] = fmt::format("track-{}", i + 1);
+  for (auto& e : match->events) {
+    if (!e.player.empty()) e.player = id_of[e.player];
+    if (!e.receiver.empty()) e.receiver = id_of[e.receiver];
+  }
+  const fs::path dir = out;
+  if (auto s = WriteTrackingCsv(dir / "tracks.csv", RowsOf(match->tracking)); !s)
+    return ReportError(s.error());
+  if (auto s = WriteFileAtomic(dir / "events.json",
+                               events::FormatEventsJson(match->events, {}, &match->tracking));
+      !s)
+    return ReportError(s.error());
+  std::map<std::string, int> counts;
+  for (const auto& e : match->events) ++counts[std::string(events::ToString(e.type))];
+  OrderedJson j;
+  j["frames"] = match->tracking.frames.size();
+  j["events"] = match->events.size();
+  j["counts"] = counts;
+  j["tracks"] = (dir / "tracks.csv").string();
+  j["ground_truth"] = (dir / "events.json").string();
+  std::cout << j.dump(2) << "\n";
+  return kExitOk;
+}
+
 }  // namespace
 
+TL_REGISTER_SUBCOMMAND("synth", "match",
+                       "seeded synthetic match: tracks.csv and its ground-truth events.json",
+                       RunSynthMatch);
 TL_REGISTER_COMMAND("events", "football events from tracking data (rule engine)", RunEvents);
 TL_REGISTER_SUBCOMMAND("eval", "events",
                        "score detected events against reference events (per type P/R/F1)",
