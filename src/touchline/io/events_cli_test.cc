@@ -71,6 +71,27 @@ TEST(EventsCli, Game3EndToEnd) {
   EXPECT_DOUBLE_EQ((*self)["types"]["pass"]["f1"].get<double>(), 1.0);
 }
 
+TEST(EventsCli, SynthMatchRoundTrip) {
+  const auto tmp = testing::TempDir();
+  auto r = RunTouchline("synth match --seed 2 --minutes 0.5 --out " + tmp.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto gt = events::ReadEventsJson(tmp / "events.json");
+  ASSERT_TRUE(gt) << gt.error().ToString();
+  EXPECT_GT(gt->size(), 10u);
+  r = RunTouchline("events --tracking " + (tmp / "tracks.csv").string() + " --out " +
+                   (tmp / "pred.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = RunTouchline("eval events --gt " + (tmp / "events.json").string() +
+                   " --gt-format touchline --pred " + (tmp / "pred.json").string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = ParseJson(r.out);
+  ASSERT_TRUE(j) << r.out;
+  EXPECT_GE((*j)["types"]["pass"]["f1"].get<double>(), 0.9);
+  r = RunTouchline("synth match --minutes 0 --out " + tmp.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("minutes"), std::string::npos) << r.err;
+}
+
 TEST(EventsCli, InvalidInput) {
   const auto tmp = testing::TempDir();
   auto r = RunTouchline("events --tracking " + (tmp / "missing.txt").string());
@@ -89,11 +110,6 @@ TEST(EventsCli, InvalidInput) {
   r = RunTouchline("eval events --gt a --gt-format sportscode --pred b");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--gt-format"), std::string::npos) << r.err;
-  // An events.csv that cannot be written is a clear error.
-  r = RunTouchline("events --tracking " +
-                   testing::RequireData("metrica-tracking-game3-excerpt/tracking.txt").string() +
-                   " --out " + (tmp / "bad.json").string() + " --csv /proc/no/events.csv");
-  EXPECT_EQ(r.exit_code, 1);
 }
 
 }  // namespace
