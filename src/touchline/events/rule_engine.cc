@@ -41,8 +41,8 @@ struct Segment {
 
 class Engine {
  public:
-  Engine(const TrackingData& data, const RuleEngineOptions& options)
-      : d_(data), o_(options), n_(data.frames.size()) {}
+  Engine(const TrackingData& data, const RuleEngineOptions& options, const KickClassifier* shots)
+      : d_(data), o_(options), shots_(shots), n_(data.frames.size()) {}
 
   RuleEngineSummary Run() {
     summary_.frames = static_cast<int>(n_);
@@ -393,6 +393,55 @@ class Engine {
     return std::abs(y_at_line - W() / 2) <= kGoalHalfWidthM + o_.goal_mouth_margin_m;
   }
 
+  KickFeatures Kick(const Segment& s, const DeadBall* dead, const Segment* next) const {
+    KickFeatures f;
+    f.time_s = T(s.last);
+    f.frame = F(s.last).frame;
+    auto b = Ball(s.last);
+    if (!b) return f;
+    const TeamSide team = Info(s.player).team;
+    const double gx = AttackedGoalX(team, F(s.last).period);
+    auto v = Velocity(s.last, T(s.last), T(s.last) + 2 * o_.ball_smoothing_s + 0.05);
+    const Vec vel = v.value_or(Vec{});
+    f.speed_after_mps = Norm(vel);
+    f.distance_to_goal_m = std::hypot(gx - b->x, W() / 2 - b->y);
+    f.distance_from_goal_line_m = std::abs(gx - b->x);
+    if ((gx - b->x) * vel.x > 0) {
+      f.goal_line_offset_m = std::min(99.0, std::abs(b->y + vel.y * (gx - b->x) / vel.x - W() / 2));
+    }
+    if (f.speed_after_mps > 0 && f.distance_to_goal_m > 0) {
+      f.cos_to_goal = (vel.x * (gx - b->x) + vel.y * (W() / 2 - b->y)) /
+                      (f.speed_after_mps * f.distance_to_goal_m);
+    }
+    Vec end = *b;
+    double end_t = T(s.last);
+    if (dead) {
+      end = dead->where;
+      end_t = dead->time_s;
+      f.ends_dead = 1;
+      f.ends_over_goal_line =
+          (dead->reason == DeadReason::kGoal || dead->reason == DeadReason::kOutGoalLine) &&
+                  std::abs(dead->goal_x - gx) < 1e-6
+              ? 1
+              : 0;
+      f.next_same_team = -1;
+    } else if (next) {
+      end = Ball(next->first).value_or(end);
+      end_t = T(next->first);
+      f.next_same_team = Info(next->player).team == team ? 1 : 0;
+    } else {
+      f.next_same_team = -1;
+    }
+    f.travel_m = std::hypot(end.x - b->x, end.y - b->y);
+    f.flight_s = end_t - T(s.last);
+    f.nearest_opponent_m = 99;
+    for (const auto& p : F(s.last).players) {
+      if (Info(p.player).team == team) continue;
+      f.nearest_opponent_m = std::min(f.nearest_opponent_m, std::hypot(p.x_m - b->x, p.y_m - b->y));
+    }
+    return f;
+  }
+
   PassType ClassifyPass(const Segment& from, const Segment& to, Vec start, Vec end) const {
     const TeamSide team = Info(from.player).team;
     const int period = F(from.last).period;
@@ -495,7 +544,16 @@ class Engine {
       }
       const bool last = k + 1 == segments_.size();
       const DeadBall* dead = DeadBetween(s.last, last ? n_ - 1 : segments_[k + 1].first);
-      const bool shot = IsShot(s);
+      const KickFeatures kick = Kick(s, dead, last ? nullptr : &segments_[k + 1]);
+      summary_.kicks.push_back(kick);
+      double shot_confidence = s.confidence;
+      bool shot = false;
+      if (shots_) {
+        shot_confidence = shots_->ShotProbability(kick);
+        shot = shot_confidence >= o_.learned_shot_threshold;
+      } else {
+        shot = IsShot(s);
+      }
       if (dead) {
         const bool goal = dead->reason == DeadReason::kGoal;
         if (shot || goal) {
@@ -507,7 +565,8 @@ class Engine {
           e.outcome = goal ? Outcome::kSuccess : Outcome::kFailure;
           // Consistency: a goal is preceded by a shot; one the speed rule
           // missed is kept with less confidence.
-          Add(e, shot ? s.confidence : 0.6 * s.confidence);
+          if (shots_) e.source = EventSource::kHybrid;
+          Add(e, shot ? shot_confidence : 0.6 * s.confidence);
         }
         if (goal) {
           Event g = Base(EventType::kGoal, dead->first, dead->first, s.player);
@@ -544,7 +603,8 @@ class Engine {
       if (shot) {
         Event e = Base(EventType::kShot, s.last, next.first, s.player);
         e.outcome = Outcome::kFailure;
-        Add(e, pair_conf);
+        if (shots_) e.source = EventSource::kHybrid;
+        Add(e, shots_ ? shot_confidence : pair_conf);
         if (next_team != team) {
           Add(Base(EventType::kRecovery, next.first, next.first, next.player), pair_conf);
         }
@@ -624,6 +684,7 @@ class Engine {
 
   const TrackingData& d_;
   const RuleEngineOptions& o_;
+  const KickClassifier* shots_;
   size_t n_;
   RuleEngineSummary summary_;
   std::vector<std::optional<Vec>> velocity_;
@@ -668,6 +729,9 @@ Status RuleEngineOptions::Validate() const {
   TL_RETURN_IF_ERROR(non_negative(challenge_radius_m, "challenge_radius_m"));
   TL_RETURN_IF_ERROR(non_negative(through_ball_min_m, "through_ball_min_m"));
   TL_RETURN_IF_ERROR(non_negative(min_carry_s, "min_carry_s"));
+  if (!(learned_shot_threshold > 0 && learned_shot_threshold < 1))
+    return InvalidArgument(fmt::format(
+        "rule options: learned_shot_threshold = {}: must be in (0, 1)", learned_shot_threshold));
   if (!(min_confidence >= 0 && min_confidence <= 1))
     return InvalidArgument(
         fmt::format("rule options: min_confidence = {}: must be in 0..1", min_confidence));
@@ -675,13 +739,41 @@ Status RuleEngineOptions::Validate() const {
 }
 
 Result<RuleEngineSummary> DetectEventsByRules(const TrackingData& data,
-                                              const RuleEngineOptions& options) {
+                                              const RuleEngineOptions& options,
+                                              const KickClassifier* shots) {
   TL_RETURN_IF_ERROR(options.Validate());
   TL_RETURN_IF_ERROR(ValidateTrackingData(data));
-  Engine engine(data, options);
-  auto summary = engine.Run();
-  for (auto& e : summary.events) e.source = EventSource::kRules;
-  return summary;
+  Engine engine(data, options, shots);
+  return engine.Run();
+}
+
+const std::vector<std::string>& KickFeatureNames() {
+  static const std::vector<std::string> kNames = {"speed_after_mps",
+                                                  "distance_to_goal_m",
+                                                  "goal_line_offset_m",
+                                                  "cos_to_goal",
+                                                  "travel_m",
+                                                  "flight_s",
+                                                  "ends_dead",
+                                                  "ends_over_goal_line",
+                                                  "next_same_team",
+                                                  "nearest_opponent_m",
+                                                  "distance_from_goal_line_m"};
+  return kNames;
+}
+
+std::vector<float> KickFeatureVector(const KickFeatures& f) {
+  return {static_cast<float>(f.speed_after_mps),
+          static_cast<float>(f.distance_to_goal_m),
+          static_cast<float>(f.goal_line_offset_m),
+          static_cast<float>(f.cos_to_goal),
+          static_cast<float>(f.travel_m),
+          static_cast<float>(f.flight_s),
+          static_cast<float>(f.ends_dead),
+          static_cast<float>(f.ends_over_goal_line),
+          static_cast<float>(f.next_same_team),
+          static_cast<float>(f.nearest_opponent_m),
+          static_cast<float>(f.distance_from_goal_line_m)};
 }
 
 }  // namespace touchline::events

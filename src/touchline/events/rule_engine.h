@@ -9,6 +9,7 @@
 // thresholds and where each default was chosen are in doc/events.md.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "touchline/events/event.h"
@@ -67,6 +68,8 @@ struct RuleEngineOptions {
   // Through ball: a forward pass of at least this length (m) received beyond
   // the opponents' last outfield defender.
   double through_ball_min_m = 10.0;
+  // Hybrid: shot probability from the learned classifier that makes a kick a shot.
+  double learned_shot_threshold = 0.5;
   // Events below this confidence are dropped (0: keep all).
   double min_confidence = 0.0;
   // Metrica's annotators log a carry for every reception, even a one-touch
@@ -77,8 +80,40 @@ struct RuleEngineOptions {
   Status Validate() const;
 };
 
+// What the ball did after a kick (the end of a control segment): the
+// features of the learned shot classifier (events/kick_classifier.h), in the
+// order of KickFeatureNames().
+struct KickFeatures {
+  double time_s = 0;
+  long long frame = 0;
+  double speed_after_mps = 0;     // Smoothed ball speed just after the kick.
+  double distance_to_goal_m = 0;  // Ball to the attacked goal's centre.
+  double goal_line_offset_m =
+      99;                  // |y - W/2| where the straight path meets the goal line; 99 away.
+  double cos_to_goal = 0;  // Cosine between the ball's direction and the goal centre.
+  double travel_m = 0;     // Ball travel until the next control or dead ball.
+  double flight_s = 0;     // Time until then.
+  double ends_dead = 0;    // 1 when a dead ball follows before anyone controls it.
+  double ends_over_goal_line = 0;        // 1 when it went over the attacked goal line (or in).
+  double next_same_team = 0;             // 1 team-mate, 0 opponent, -1 nobody (dead ball or end).
+  double nearest_opponent_m = 0;         // Opponent nearest the ball at the kick.
+  double distance_from_goal_line_m = 0;  // Along x, to the attacked goal line.
+};
+const std::vector<std::string>& KickFeatureNames();
+std::vector<float> KickFeatureVector(const KickFeatures& f);
+
+// A learned decision whether a kick is a shot (the "ML classification
+// engine" of the hybrid); the rules' own test is used without one.
+class KickClassifier {
+ public:
+  virtual ~KickClassifier() = default;
+  // Probability in 0..1 that the kick is a shot.
+  virtual double ShotProbability(const KickFeatures& features) const = 0;
+};
+
 struct RuleEngineSummary {
-  std::vector<Event> events;  // In start-time order.
+  std::vector<Event> events;        // In start-time order.
+  std::vector<KickFeatures> kicks;  // Every kick, in time order.
   std::vector<PlaySpan> spans;
   int frames = 0;
   int frames_with_ball = 0;
@@ -89,7 +124,11 @@ struct RuleEngineSummary {
 
 // Runs the rules. `data` needs speeds and directions (ComputeSpeeds,
 // InferAttackDirections); the readers in io/ provide both.
+// With `shots` (the hybrid), a kick is a shot when the classifier's
+// probability is at least options.learned_shot_threshold; shots and goals
+// then carry source kHybrid and the probability as confidence.
 Result<RuleEngineSummary> DetectEventsByRules(const TrackingData& data,
-                                              const RuleEngineOptions& options = {});
+                                              const RuleEngineOptions& options = {},
+                                              const KickClassifier* shots = nullptr);
 
 }  // namespace touchline::events

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "touchline/events/event.h"
+#include "touchline/events/kick_classifier.h"
 #include "touchline/events/rule_engine.h"
 #include "touchline/events/synthetic_match.h"
 #include "touchline/exe/command.h"
@@ -16,19 +17,94 @@
 #include "touchline/track/tracking_table.h"
 #include "touchline/util/file.h"
 #include "touchline/util/json.h"
+#include "touchline/util/strings.h"
 
 namespace touchline::exe {
 namespace {
 
 namespace fs = std::filesystem;
 
+int RunEventsTrain(const std::vector<std::string>& args) {
+  std::string seeds_text = "1-20", out;
+  double minutes = 15;
+  events::KickTrainingOptions options;
+  FlagParser parser(
+      "touchline events train --out MODEL.yml [--seeds 1-20] [--minutes 15] [--trees 100]",
+      "Trains the hybrid's learned shot classifier (a random forest over what the ball did "
+      "after each kick, doc/events.md) on seeded synthetic matches, and writes the model and "
+      "MODEL.card.json.");
+  parser.AddString("out", &out, "model file to write (OpenCV YAML)", true);
+  parser.AddString(
+      "seeds", &seeds_text,
+      "synthetic match seeds: a list and/or ranges, e.g. 1-20 or 1,4,9 (default 1-20)");
+  parser.AddDouble("minutes", &minutes, "minutes per synthetic match (default 15)");
+  parser.AddInt("trees", &options.trees, "forest size (default 100)");
+  parser.AddInt("max-depth", &options.max_depth, "tree depth (default 8)");
+  int exit_code = kExitOk;
+  if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
+  // "1,2,7" or ranges "1-20".
+  std::vector<long long> seeds;
+  for (const auto& part : Split(seeds_text, ',')) {
+    const auto dash = part.find('-', 1);
+    auto a = ParseInt(dash == std::string::npos ? part : part.substr(0, dash));
+    auto b = dash == std::string::npos ? a : ParseInt(part.substr(dash + 1));
+    if (!a || !b || *b < *a || *b - *a > 10000) {
+      std::cerr << "error: --seeds: '" << part << "' is not an integer or a range A-B\n";
+      return kExitUsage;
+    }
+    for (long long v = *a; v <= *b; ++v) seeds.push_back(v);
+  }
+  std::vector<events::KickFeatures> kicks;
+  std::vector<int> labels;
+  for (long long seed : seeds) {
+    events::SyntheticMatchOptions so;
+    so.seed = static_cast<std::uint64_t>(seed);
+    so.minutes = minutes;
+    auto match = events::GenerateSyntheticMatch(so);
+    if (!match) return ReportError(match.error());
+    auto detected = events::DetectEventsByRules(match->tracking);
+    if (!detected) return ReportError(detected.error());
+    // A kick is a shot when the ground truth has one within 0.3 s of it.
+    for (const auto& k : detected->kicks) {
+      bool shot = false;
+      for (const auto& e : match->events)
+        shot |= e.type == events::EventType::kShot && std::abs(e.start_s - k.time_s) <= 0.3;
+      kicks.push_back(k);
+      labels.push_back(shot ? 1 : 0);
+    }
+  }
+  events::KickTrainingSummary summary;
+  auto model = events::ForestKickClassifier::Train(kicks, labels, options, &summary);
+  if (!model) return ReportError(model.error());
+  OrderedJson card;
+  card["training_data"] =
+      fmt::format("touchline synth match, seeds {}, {} min each", seeds_text, minutes);
+  card["kicks"] = summary.kicks;
+  card["shots"] = summary.shots;
+  card["shot_class_weight"] = summary.shot_weight;
+  card["trees"] = options.trees;
+  card["max_depth"] = options.max_depth;
+  card["train_precision"] = summary.train_precision;
+  card["train_recall"] = summary.train_recall;
+  card["intended_use"] =
+      "shot vs other kick in `touchline events --engine hybrid`; trained on synthetic "
+      "matches only, so check it on real labelled tracking before trusting it";
+  if (auto s = (*model)->Save(out, card); !s) return ReportError(s.error());
+  std::cout << card.dump(2) << "\n";
+  return kExitOk;
+}
+
 int RunEvents(const std::vector<std::string>& args) {
-  std::string tracking, metadata, format, out = "events.json", csv;
+  if (!args.empty() && args[0] == "train") {
+    return RunEventsTrain(std::vector<std::string>(args.begin() + 1, args.end()));
+  }
+  std::string tracking, metadata, format, out = "events.json", csv, engine = "rules", model_path;
   bool json = false;
   events::RuleEngineOptions options;
   FlagParser parser(
       "touchline events --tracking FILE [--metadata FILE] [--format F] [--out events.json] "
-      "[--csv events.csv] [--json]",
+      "[--csv events.csv] [--engine rules|hybrid --model M] [--json]\n"
+      "       touchline events train --out MODEL.yml [--seeds S,...] [--minutes M]",
       "Detects football events (passes, carries, possession changes, shots, goals, balls out, "
       "restarts) from tracking data with the rule engine (doc/events.md) and writes "
       "events.json and events.csv (doc/formats.md).");
@@ -42,6 +118,9 @@ int RunEvents(const std::vector<std::string>& args) {
   parser.AddString("out", &out, "events.json to write (default events.json)");
   parser.AddString("csv", &csv, "events.csv to write (default: beside --out)");
   parser.AddBool("json", &json, "print a JSON summary (counts per type) to stdout");
+  parser.AddString("engine", &engine,
+                   "rules (default) or hybrid (rules plus the learned shot classifier)");
+  parser.AddString("model", &model_path, "hybrid: model of `touchline events train`");
   parser.AddDouble("control-radius-m", &options.control_radius_m,
                    "ball within this of a player = control (default 1.5)");
   parser.AddDouble("shot-min-speed-mps", &options.shot_min_speed_mps,
@@ -65,7 +144,20 @@ int RunEvents(const std::vector<std::string>& args) {
   if (!metadata.empty()) meta = metadata;
   auto data = io::ReadTrackingForEvents(tracking, meta, fmt_opt);
   if (!data) return ReportError(data.error());
-  auto summary = events::DetectEventsByRules(*data, options);
+  std::unique_ptr<events::ForestKickClassifier> model;
+  if (engine == "hybrid") {
+    if (model_path.empty()) {
+      std::cerr << "error: --engine hybrid needs --model (touchline events train)\n";
+      return kExitUsage;
+    }
+    auto loaded = events::ForestKickClassifier::Load(model_path);
+    if (!loaded) return ReportError(loaded.error());
+    model = std::move(*loaded);
+  } else if (engine != "rules") {
+    std::cerr << "error: --engine: expected rules or hybrid, got '" << engine << "'\n";
+    return kExitUsage;
+  }
+  auto summary = events::DetectEventsByRules(*data, options, model.get());
   if (!summary) return ReportError(summary.error());
   const fs::path out_path = out;
   const fs::path csv_path = csv.empty() ? out_path.parent_path() / "events.csv" : fs::path(csv);
