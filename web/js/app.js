@@ -300,7 +300,22 @@ class App {
     this.overlay.setAnalysis(id, analysis);
     const noVideo = document.getElementById('no-video');
     noVideo.hidden = Boolean(this.match.video_url);
-    this.player.setSource(this.match.video_url ? mediaUrl(this.match.video_url) : null);
+    let map = null;
+    if (this.match.video_url && this.match.proxy_url && this.match.proxy_index_url) {
+      try {
+        const res = await fetch(mediaUrl(this.match.proxy_index_url));
+        if (!res.ok) throw new Error(`HTTP ${res.status}`);
+        const index = await res.json();
+        map = { proxy: index.proxy_pts_ms, source: index.source_pts_ms };
+        // The original's exact PTS of every frame, unless tracks.csv gave them already.
+        if (!this.clock.frameTimesMs) this.clock.setFrameTimes(index.source_pts_ms);
+      } catch (e) {
+        this.toast(`seek proxy not used: ${e.message}`, true);
+      }
+    }
+    if (this.match.id !== id) return;  // Another match was chosen meanwhile.
+    this.player.setSource(this.match.video_url ? mediaUrl(map ? this.match.proxy_url : this.match.video_url) : null, map);
+    document.getElementById('fps-info').textContent = `${this.clock.fps ? `(${this.clock.fps.toFixed(3)} fps, ${this.clock.source})` : '(fps measured while playing)'}${map ? ' · seek proxy' : ''}`;
     this.undoStack = [];
     document.getElementById('edit-undo').disabled = true;
     this.tagging.recording.clear();

@@ -87,6 +87,10 @@ export class Player {
     // Without a video (a match with tags but no file) the player keeps a
     // virtual time so the timeline can still be browsed and tags edited.
     this.hasSource = false;
+    // With a seek proxy (`tags match add --proxy`): the PTS of every frame in
+    // the proxy and in the original, so proxy frame i shows as, and stamps
+    // tags with, the original's time of frame i.
+    this.map = null;
     this.reversing = false;  // J shuttle: stepping backwards on a timer.
     this.reverseRate = 1;
     // A clip window that runs past the end of the video ends with the video.
@@ -119,7 +123,20 @@ export class Player {
     }
   }
 
-  setMediaTime(ms) {
+  // Index of the last entry of the sorted `times` at or before t (+0.5 ms).
+  static indexAt(times, t) {
+    let lo = 0;
+    let hi = times.length - 1;
+    if (t < times[0]) return 0;
+    while (lo < hi) {
+      const mid = (lo + hi + 1) >> 1;
+      if (times[mid] <= t + 0.5) lo = mid; else hi = mid - 1;
+    }
+    return lo;
+  }
+
+  setMediaTime(rawMs) {
+    const ms = this.map && this.hasSource ? this.map.source[Player.indexAt(this.map.proxy, rawMs)] : rawMs;
     this.mediaTimeMs = ms;
     if (this.targetFrame !== null && this.clock.frameAt(ms) === this.targetFrame) this.targetFrame = null;
     if (this.clipEndMs !== null && ms >= this.clipEndMs - 1) this.finishClip();
@@ -138,7 +155,8 @@ export class Player {
   get frame() { return this.clock.frameAt(this.mediaTimeMs); }
   get durationMs() { return Number.isFinite(this.video.duration) ? this.video.duration * 1000 : 0; }
 
-  setSource(url) {
+  setSource(url, map = null) {
+    this.map = url && map && map.proxy.length === map.source.length && map.proxy.length > 1 ? map : null;
     this.stopReverse();
     this.clipEndMs = null;
     this.onClipEnd = null;
@@ -168,7 +186,15 @@ export class Player {
     const target = Math.max(0, Math.min(n, last));
     if (!this.hasSource) { this.setMediaTime(this.clock.timeOf(target)); return; }
     this.targetFrame = target;
-    this.video.currentTime = this.clock.seekTimeOf(target);
+    this.video.currentTime = this.map ? this.proxySeekTimeOf(target) : this.clock.seekTimeOf(target);
+  }
+
+  // currentTime for frame n of the proxy: a quarter frame after its PTS.
+  proxySeekTimeOf(n) {
+    const p = this.map.proxy;
+    const i = Math.max(0, Math.min(n, p.length - 1));
+    const next = i + 1 < p.length ? p[i + 1] : p[i] + 40;
+    return (p[i] + Math.max(0.5, (next - p[i]) / 4)) / 1000;
   }
 
   // Moves by deltaMs of video time (paused), landing on a frame; repeats add
@@ -229,6 +255,11 @@ export class Player {
   seekMs(ms) {
     this.targetFrame = null;
     if (!this.hasSource) { this.setMediaTime(Math.max(0, ms)); return; }
+    if (this.map) {
+      // The original's time -> its frame -> that frame in the proxy.
+      this.video.currentTime = this.proxySeekTimeOf(Player.indexAt(this.map.source, Math.max(0, ms)));
+      return;
+    }
     this.video.currentTime = Math.max(0, ms) / 1000;
   }
 

@@ -746,7 +746,8 @@ describe('coding a match', () => {
       const n = await page.evaluate(() => window.touchline.tags.size);
       await page.waitForFunction((k) => document.querySelector('[data-testid="seek-bar"]').dataset.marks === String(k), n);
       const frameIs = (f) => page.waitForFunction((x) => window.touchline.player.frame === x &&
-        document.getElementById('frame-number').textContent === String(x), f);
+        document.getElementById('frame-number').textContent === String(x), f, { timeout: 10000 })
+        .catch(async (e) => { throw new Error(`frame ${await page.evaluate(() => window.touchline.player.frame)}, wanted ${f}: ${e.message}`); });
       await page.fill('#goto', '00:05.000');
       await page.keyboard.press('Enter');
       await frameIs(125);
@@ -780,6 +781,34 @@ describe('coding a match', () => {
       const [from, to] = await page.evaluate(() => window.touchline.timeline.rangeShown);
       assert.equal(from, 0);
       assert.ok(Math.abs(to - 8000) < 100, `fit range ends at ${to}`);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('finding 7: a seek proxy (tags match add --proxy) steps frames and stamps the original\'s PTS', async () => {
+    // The original starts at 0.3 s (as broadcast files often do); the proxy starts at 0.
+    const r = spawnSync('ffmpeg', ['-hide_banner', '-loglevel', 'error', '-y', '-i', path.join(media, 'clip.mp4'),
+      '-c', 'copy', '-output_ts_offset', '0.3', path.join(media, 'offset.mp4')], { encoding: 'utf8' });
+    assert.equal(r.status, 0, r.stderr);
+    const add = spawnSync(h.touchlineBinary(), ['tags', 'match', 'add', '--db', db, '--id', 'Proxy match',
+      '--video', 'offset.mp4', '--media', media, '--proxy'], { encoding: 'utf8' });
+    assert.equal(add.status, 0, add.stderr);
+    const index = JSON.parse(fs.readFileSync(path.join(media, 'offset.mp4.proxy.json'), 'utf8'));
+    assert.equal(index.frames, h.FRAMES);
+    assert.equal(index.source_pts_ms[120], 300 + 120 * MS_PER_FRAME);
+    const id = JSON.parse(add.stdout).id;
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId: id });
+    try {
+      assert.match(await page.evaluate(() => document.getElementById('video').currentSrc), /offset\.mp4\.proxy\.mp4/);
+      assert.match(await page.textContent('#fps-info'), /seek proxy/);
+      await h.seekToFrame(page, 120);
+      assert.equal(await page.evaluate(() => window.touchline.player.mediaTimeMs), index.source_pts_ms[120]);
+      await page.keyboard.press('ArrowRight');
+      await page.waitForFunction(() => window.touchline.player.frame === 121);
+      await page.keyboard.press('1');
+      const t = await waitFor(async () => (await h.api(server, TOKEN, 'GET', `/api/matches/${id}/tags`)).json.tags[0], 'tag stored');
+      assert.equal(t.start_ms, index.source_pts_ms[121]);
     } finally {
       await context.close();
     }

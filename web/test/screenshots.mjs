@@ -1,6 +1,7 @@
 // Regenerates doc/screenshots/*.png: the main screens of the web UI on a
 // generated clip (frame counter on green) with synthetic tracking of two
-// teams, a referee and the ball, tagged by two analysts.
+// teams, a referee and the ball, tagged by two analysts, at 1280x720 (the
+// smallest screen the layout is made for).
 // usage: TOUCHLINE_BIN=build/src/touchline/exe/touchline node web/test/screenshots.mjs
 import fs from 'node:fs';
 import path from 'node:path';
@@ -49,24 +50,30 @@ for (const [analyst, code, start, end] of plan) {
 }
 const browser = await h.launchBrowser();
 try {
-  const signIn = await browser.newContext({ viewport: { width: 1400, height: 860 } });
+  const signIn = await browser.newContext({ viewport: { width: 1280, height: 720 } });
   const p0 = await signIn.newPage();
   await p0.goto(server.url);
   await p0.fill('#sign-in-name', 'alice');
-  await p0.waitForTimeout(300);
+  await p0.waitForFunction(() => document.getElementById('sign-in').open);
   await p0.screenshot({ path: path.join(out, 'sign-in.png') });
   await signIn.close();
 
   const { page } = await h.openUi(browser, server, token, 'alice', { matchId: match.id });
-  await page.setViewportSize({ width: 1400, height: 860 });
-  await page.selectOption('#timeline-window', '0');
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.waitForFunction((id) => document.body.dataset.matchReady === String(id), match.id);
   await h.seekToFrame(page, 100);
   await page.keyboard.press('5');
   await page.waitForSelector('#editor:not([hidden])');
   await page.locator('#qualifiers select').first().selectOption({ index: 1 });
   const box = await page.locator('#mini-pitch svg').boundingBox();
   await page.mouse.click(box.x + (75 / 111) * box.width, box.y + (25 / 74) * box.height);
-  await page.waitForTimeout(1200);
+  await page.waitForSelector('[data-testid="location-dot"]');
+  await page.waitForFunction(() => window.touchline.selectedTag() && window.touchline.selectedTag().x_m !== null);
+  await page.click('#edit-history');
+  await page.waitForSelector('#history li:has-text("update")');
+  await page.evaluate(() => document.activeElement && document.activeElement.blur());
+  await page.screenshot({ path: path.join(out, 'tagging-history.png') });
+  await page.evaluate(() => { document.querySelector('.right').scrollTop = 0; });
   await page.screenshot({ path: path.join(out, 'tagging.png') });
 
   await page.click('.tab[data-view="agreement"]');
@@ -79,8 +86,23 @@ try {
   await page.click('#query-run');
   await page.waitForSelector('[data-testid="query-hit"]');
   await page.click('#query-play');
-  await page.waitForTimeout(1500);
+  await page.waitForFunction(() => document.getElementById('query-status').textContent.startsWith('playing clip 2'), null, { timeout: 15000 });
   await page.screenshot({ path: path.join(out, 'query.png') });
+  await page.click('#query-stop');
+
+  // A match with imported events and no video: empty player, timeline over its tags.
+  const nv = (await h.api(server, token, 'POST', '/api/matches', { name: 'Imported events, no video' })).json;
+  for (let i = 0; i < 60; ++i) {
+    const code = ['attacking.pass.short', 'attacking.pass.long', 'attacking.dribble.carry', 'attacking.shot.open_play'][i % 4];
+    await h.api(server, token, 'POST', `/api/matches/${nv.id}/tags`, { analyst: 'metrica', code, start_ms: 20000 + i * 88000, end_ms: 22000 + i * 88000 });
+  }
+  await page.click('.tab[data-view="tag"]');
+  await page.waitForFunction(() => document.querySelector('#match-select option:nth-child(2)'));
+  await page.selectOption('#match-select', String(nv.id));
+  await page.waitForFunction((id) => document.body.dataset.matchReady === String(id), nv.id);
+  await page.locator('[data-testid="lane-metrica"] [data-testid="tag"]').nth(30).click();
+  await page.waitForSelector('#editor:not([hidden])');
+  await page.screenshot({ path: path.join(out, 'no-video.png') });
 } finally {
   await browser.close();
   await server.stop();

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "touchline/exe/command.h"
+#include "touchline/tagging/seek_proxy.h"
 #include "touchline/tagging/tag_commands.h"
 #include "touchline/util/file.h"
 #include "touchline/util/json.h"
@@ -412,6 +413,12 @@ int RunTagsMatch(const std::vector<std::string>& args) {
   parser.AddString("home", &home, "home team name (team A in tracks.csv)");
   parser.AddString("away", &away, "away team name (team B)");
   parser.AddBool("json", &json, "list: JSON instead of a table");
+  bool proxy = false;
+  std::string media;
+  parser.AddBool("proxy", &proxy,
+                 "add/set-video: also make the seek-friendly proxy (VIDEO.proxy.mp4 + .proxy.json beside the "
+                 "video: keyframe every 5 frames, for fast frame stepping in the web UI)");
+  parser.AddString("media", &media, "with --proxy: the folder `serve --media` uses (the video is relative to it)");
   int exit_code = kExitOk;
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (!ParseFlagsOrExit(parser, rest, &exit_code)) return exit_code;
@@ -437,9 +444,21 @@ int RunTagsMatch(const std::vector<std::string>& args) {
     return kExitOk;
   }
   if (c.id.empty()) return UsageError("--id M is required for " + action);
+  if (proxy && c.video.empty()) return UsageError("--proxy needs --video PATH");
   auto match = action == "add" ? RunMatchAdd(c) : RunMatchSetVideo(c);
   if (!match) return ReportError(match.error());
-  std::cout << ToJson(*match).dump() << "\n";
+  Json out = ToJson(*match);
+  if (proxy) {
+    const std::filesystem::path file = media.empty() ? std::filesystem::path(c.video) : std::filesystem::path(media) / c.video;
+    const double t0 = MonotonicSeconds();
+    auto made = MakeSeekProxy(file, SeekProxyOptions{});
+    if (!made) return ReportError(made.error());
+    LogInfo("proxy {}: {} frames{}, {:.1f} s", made->proxy.string(), made->frames, made->reused ? " (up to date, kept)" : "",
+            MonotonicSeconds() - t0);
+    out["proxy"] = made->proxy.string();
+    out["proxy_frames"] = made->frames;
+  }
+  std::cout << out.dump() << "\n";
   return kExitOk;
 }
 

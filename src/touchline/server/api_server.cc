@@ -221,6 +221,11 @@ Result<std::unique_ptr<ApiServer>> ApiServer::Create(const ServerOptions& option
 
   httplib::Server& http = impl->http;
   http.set_payload_max_length(options.max_body_bytes);
+  // httplib writes an answer's headers and body separately; with Nagle's
+  // algorithm on, the body then waits for the client's delayed ACK (40 ms
+  // on Linux), which was the floor of every API call (bench/RESULTS.md,
+  // "Full match in the web UI").
+  http.set_tcp_nodelay(true);
   http.new_task_queue = [] { return new httplib::ThreadPool(kWorkerThreads); };
   http.set_default_headers({
       {"X-Content-Type-Options", "nosniff"},

@@ -8,6 +8,7 @@
 
 #include "touchline/server/internal/file_cache.h"
 #include "touchline/server/internal/http_util.h"
+#include "touchline/tagging/seek_proxy.h"
 #include "touchline/track/tracking_table.h"
 #include "touchline/util/file.h"
 
@@ -93,6 +94,15 @@ Json MatchToApiJson(const ServerState& state, const tagging::Match& match) {
   const auto video = MatchVideoRelative(state, match);
   j["video_url"] = video ? Json("/media/" + UrlEncodePath(video->generic_string())) : Json(nullptr);
   j["has_analysis"] = FindAnalysisDir(state, match).has_value();
+  // The seek-friendly proxy (`tags match add --proxy`) when it is up to date
+  // with the video; the index maps its frames to the original's PTS.
+  j["proxy_url"] = nullptr;
+  j["proxy_index_url"] = nullptr;
+  if (video && tagging::SeekProxyIsCurrent(state.options.media_dir / *video)) {
+    const std::string base = "/media/" + UrlEncodePath(video->generic_string());
+    j["proxy_url"] = base + ".proxy.mp4";
+    j["proxy_index_url"] = base + ".proxy.json";
+  }
   return j;
 }
 
