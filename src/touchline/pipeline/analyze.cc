@@ -15,6 +15,7 @@
 #include "touchline/calib/pitch_tracker.h"
 #include "touchline/detect/detections_file.h"
 #include "touchline/detect/detector.h"
+#include "touchline/pipeline/event_stage.h"
 #include "touchline/pipeline/outputs.h"
 #include "touchline/pipeline/pose_stage.h"
 #include "touchline/pipeline/post_process.h"
@@ -724,6 +725,13 @@ Status RunPasses(AnalyzeOptions o, const StopFlag* stop, AnalyzeSummary& summary
     players = std::move(post.players);
     LogInfo("post-match: {} fragments, {} linked, {} rows interpolated", post.fragments, post.links,
             post.interpolated);
+    // Events from the refined tracks (doc/events.md); a failure here costs
+    // the events files only, never the run.
+    if (auto ev = RunEventStage(dir, pitch.length_m(), pitch.width_m()); !ev) {
+      LogWarning("events: {}", ev.error().ToString());
+    } else if (ev->written) {
+      LogInfo("events: {} written to events.json/events.csv", ev->events);
+    }
     if (o.pose) {
       clock.Start();
       PoseStageOptions pose_options = o.pose_stage;
