@@ -40,6 +40,9 @@ int RunEventsTrain(const std::vector<std::string>& args) {
   parser.AddDouble("minutes", &minutes, "minutes per synthetic match (default 15)");
   parser.AddInt("trees", &options.trees, "forest size (default 100)");
   parser.AddInt("max-depth", &options.max_depth, "tree depth (default 8)");
+  double shot_probability = events::SyntheticMatchOptions{}.shot_probability_in_range;
+  parser.AddDouble("shot-probability", &shot_probability,
+                   "generator: chance that a kick within 28 m of goal is a shot (default 0.35)");
   int exit_code = kExitOk;
   if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
   // "1,2,7" or ranges "1-20".
@@ -60,6 +63,7 @@ int RunEventsTrain(const std::vector<std::string>& args) {
     events::SyntheticMatchOptions so;
     so.seed = static_cast<std::uint64_t>(seed);
     so.minutes = minutes;
+    so.shot_probability_in_range = shot_probability;
     auto match = events::GenerateSyntheticMatch(so);
     if (!match) return ReportError(match.error());
     auto detected = events::DetectEventsByRules(match->tracking);
@@ -78,7 +82,8 @@ int RunEventsTrain(const std::vector<std::string>& args) {
   if (!model) return ReportError(model.error());
   OrderedJson card;
   card["training_data"] =
-      fmt::format("touchline synth match, seeds {}, {} min each", seeds_text, minutes);
+      fmt::format("touchline synth match, seeds {}, {} min each, shot probability {}", seeds_text,
+                  minutes, shot_probability);
   card["kicks"] = summary.kicks;
   card["shots"] = summary.shots;
   card["shot_class_weight"] = summary.shot_weight;

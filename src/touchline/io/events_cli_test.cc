@@ -87,6 +87,24 @@ TEST(EventsCli, SynthMatchRoundTrip) {
   auto j = ParseJson(r.out);
   ASSERT_TRUE(j) << r.out;
   EXPECT_GE((*j)["types"]["pass"]["f1"].get<double>(), 0.9);
+  // The hybrid: a shot model trained on two short synthetic matches.
+  r = RunTouchline(
+      "events train --seeds 21-22 --minutes 3 --shot-probability 0.9 --trees 10 --out " +
+      (tmp / "model" / "shots.yml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto card = ReadJsonFile(tmp / "model" / "shots.yml.card.json");
+  ASSERT_TRUE(card) << r.out;
+  EXPECT_EQ((*card)["trees"], 10);
+  r = RunTouchline("events --tracking " + (tmp / "tracks.csv").string() + " --out " +
+                   (tmp / "hybrid.json").string() + " --engine hybrid --model " +
+                   (tmp / "model" / "shots.yml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(events::ReadEventsJson(tmp / "hybrid.json"));
+  r = RunTouchline("events --tracking " + (tmp / "tracks.csv").string() + " --engine hybrid");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--model"), std::string::npos) << r.err;
+  r = RunTouchline("events train --seeds x --out " + (tmp / "m.yml").string());
+  EXPECT_EQ(r.exit_code, 2);
   r = RunTouchline("synth match --minutes 0 --out " + tmp.string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("minutes"), std::string::npos) << r.err;
