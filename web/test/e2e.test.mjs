@@ -683,6 +683,9 @@ describe('coding a match', () => {
       }
       const pitch = await page.locator('#mini-pitch svg').boundingBox();
       assert.ok(pitch.y + pitch.height <= 720, `mini pitch cut off: ${JSON.stringify(pitch)}`);
+      await page.setViewportSize({ width: 1440, height: 900 });
+      const wide = await page.locator('#mini-pitch svg').boundingBox();
+      assert.ok(wide.y >= 0 && wide.y + wide.height <= 900, `mini pitch at 1440x900: ${JSON.stringify(wide)}`);
     } finally {
       await context.close();
     }
