@@ -762,6 +762,7 @@ describe('coding a match', () => {
       await page.keyboard.press('Control+ArrowRight');
       await frameIs(199);  // 75 + 125 is past the last frame: clamped.
       await page.keyboard.press('Shift+ArrowLeft');
+      await frameIs(174);
       await page.keyboard.press('Shift+ArrowLeft');
       await frameIs(149);
       await page.keyboard.press('Control+ArrowLeft');
