@@ -30,6 +30,8 @@ const std::vector<std::string>& AnalyzeOutputFiles() {
       "radar.mp4",
       "pose.csv",
       "biomechanics.csv",
+      "events.json",
+      "events.csv",
       "summary.json",
   };
   return names;
