@@ -519,6 +519,28 @@ describe('coding a match', () => {
     }
   });
 
+  test('finding 1: two analysts editing the same field: the later one is told, nothing is overwritten', async () => {
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
+    try {
+      const id = await makeTag(page, 66);
+      // Hold this page's polling so that it still shows the old version.
+      await page.evaluate(() => { window.touchline.poll = () => {}; });
+      const erik = await h.api(server, TOKEN, 'PATCH', `/api/tags/${id}`, { analyst: 'erik', notes: 'erik saw it first' });
+      assert.equal(erik.status, 200, erik.text);
+      await page.fill('#edit-notes', 'dora\'s note');
+      await page.click('#edit-save');
+      await page.waitForFunction(() => /changed meanwhile/.test(document.getElementById('toast').textContent));
+      assert.equal((await getTag(id)).notes, 'erik saw it first');
+      assert.equal(await page.inputValue('#edit-notes'), 'erik saw it first');
+      // A field erik did not touch still goes through on his version.
+      await page.selectOption('#qualifiers select[data-qualifier="outcome"]', 'success');
+      const t = await waitFor(async () => { const x = await getTag(id); return x.qualifiers.outcome === 'success' ? x : null; }, 'outcome saved');
+      assert.equal(t.notes, 'erik saw it first');
+    } finally {
+      await context.close();
+    }
+  });
+
   test('finding 6: history lines say who, when, which code and what changed', async () => {
     const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
     try {
