@@ -732,12 +732,14 @@ Status RunPasses(AnalyzeOptions o, const StopFlag* stop, AnalyzeSummary& summary
     } else if (ev->written) {
       LogInfo("events: {} written to events.json/events.csv", ev->events);
     }
-    if (o.pose) {
+    // An interrupted run finalises its rows but skips the pose pass: the user
+    // asked to stop, and the pass costs more than everything else.
+    if (o.pose && summary.outcome.status == RunStatus::kComplete) {
       clock.Start();
       PoseStageOptions pose_options = o.pose_stage;
       pose_options.biomechanics.pitch_length_m = pitch.length_m();
       pose_options.biomechanics.pitch_width_m = pitch.width_m();
-      TL_ASSIGN_OR_RETURN(auto pose_run, RunPoseStage(o.video, dir, pose_options));
+      TL_ASSIGN_OR_RETURN(auto pose_run, RunPoseStage(o.video, dir, pose_options, stop, &summary.outcome));
       pose_result.emplace(std::move(pose_run));
       clock.Stop("pose");
     }

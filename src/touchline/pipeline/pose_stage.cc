@@ -28,13 +28,15 @@ Json OptJson(const std::optional<double>& v) { return v ? JsonOrNull(*v) : Json(
 }  // namespace
 
 Result<PoseStageResult> RunPoseStage(const std::string& video, const std::filesystem::path& dir,
-                                     const PoseStageOptions& o) {
+                                     const PoseStageOptions& o, const StopFlag* stop,
+                                     RunOutcome* outcome) {
   TL_RETURN_IF_ERROR(o.Validate());
   TL_ASSIGN_OR_RETURN(auto estimator, PoseEstimator::Create(o.pose));
   PoseStageResult result;
   result.model_path = estimator->Options().model_path;
   FrameSourceOptions source_options;
   source_options.uri = video;
+  source_options.log_warnings = false;  // The first pass has reported them.
   TL_ASSIGN_OR_RETURN(auto source, FrameSource::Create(source_options));
   TL_ASSIGN_OR_RETURN(auto reader,
                       TrackingStreamReader::Open(dir / "frames.csv", dir / "tracks.csv"));
@@ -45,6 +47,8 @@ Result<PoseStageResult> RunPoseStage(const std::string& video, const std::filesy
   while (true) {
     TL_ASSIGN_OR_RETURN(auto next, reader.Next());
     if (!next) break;
+    RunOutcome ignored;
+    if (CheckStop(stop, "pose", next->first.frame, outcome ? outcome : &ignored)) break;
     const auto& [record, rows] = *next;
     // frames.csv lists the frames the first pass processed; a second decode
     // of the same file gives the same frames, but they are matched by index

@@ -13,6 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "touchline/pipeline/run_status.h"
 #include "touchline/pose/player_biomechanics.h"
 #include "touchline/pose/pose_estimator.h"
 #include "touchline/pose/pose_smoothing.h"
@@ -50,8 +51,12 @@ struct PoseStageResult {
 
 // Runs the pass over `video` with the outputs already in `dir` (frames.csv,
 // tracks.csv), writes dir/pose.csv and dir/biomechanics.csv.
+// `stop` (may be null) is read once per frame: when set, the pass ends there,
+// records the interruption in *outcome and writes the poses of the frames
+// done.
 Result<PoseStageResult> RunPoseStage(const std::string& video, const std::filesystem::path& dir,
-                                     const PoseStageOptions& options);
+                                     const PoseStageOptions& options,
+                                     const StopFlag* stop = nullptr, RunOutcome* outcome = nullptr);
 
 // The "pose" object of summary.json: model, counts, cost per person and per
 // frame, per-player biomechanics and kicks.

@@ -1,5 +1,7 @@
 // Whole-pipeline tests of the pose pass, `touchline pose` and `touchline
 // eval pose` on the real data: the DFL broadcast clip and COCO people.
+#include "touchline/pipeline/pose_stage.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -91,6 +93,18 @@ TEST(RunAnalyze, PosePassOnTheDflClip) {
     EXPECT_TRUE(player["trunk_lean_deg"].is_null());
     EXPECT_TRUE(player["fatigue_index"]["value"].is_null());
   }
+  // A stop request (SIGINT) ends the pass at once; what it has is written
+  // and the interruption recorded.
+  StopFlag stop{2};
+  RunOutcome outcome;
+  auto stopped = RunPoseStage(o.video, dir, o.pose_stage, &stop, &outcome);
+  ASSERT_TRUE(stopped) << stopped.error().ToString();
+  EXPECT_EQ(stopped->persons, 0);
+  EXPECT_EQ(outcome.status, RunStatus::kInterrupted);
+  EXPECT_NE(outcome.reason.find("pose"), std::string::npos) << outcome.reason;
+  auto empty = ReadPoseCsv(dir / "pose.csv");
+  ASSERT_TRUE(empty);
+  EXPECT_TRUE(empty->empty());
 }
 
 TEST(RunAnalyze, PoseInvalidInput) {
