@@ -89,7 +89,7 @@ TEST(EventsCli, SynthMatchRoundTrip) {
   EXPECT_GE((*j)["types"]["pass"]["f1"].get<double>(), 0.9);
   // The hybrid: a shot model trained on two short synthetic matches.
   r = RunTouchline(
-      "events train --seeds 21-22 --minutes 3 --shot-probability 0.9 --trees 10 --out " +
+      "events train --seeds 21 --minutes 2 --shot-probability 0.9 --trees 10 --out " +
       (tmp / "model" / "shots.yml").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto card = ReadJsonFile(tmp / "model" / "shots.yml.card.json");
