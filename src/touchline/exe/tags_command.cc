@@ -46,17 +46,20 @@ int RunTagsSchema(const std::vector<std::string>& args) {
       "database, or sets / shows the schema a match is tagged with.");
   parser.AddBool("builtin", &builtin, "print the built-in schema (JSON) to stdout");
   parser.AddString("check", &check, "schema file to validate ('builtin' for the built-in one)");
-  parser.AddString("set", &set,
-                   "store this schema file ('builtin' for the built-in one) as the schema of --match in --db "
-                   "(validated first; the web UI and clips then use it)");
-  parser.AddBool("show", &show, "print the schema --match in --db is tagged with (its own, or the built-in one)");
+  parser.AddString(
+      "set", &set,
+      "store this schema file ('builtin' for the built-in one) as the schema of --match in --db "
+      "(validated first; the web UI and clips then use it)");
+  parser.AddBool("show", &show,
+                 "print the schema --match in --db is tagged with (its own, or the built-in one)");
   parser.AddString("db", &db, "also check the tags in this database against the schema");
   parser.AddString("match", &match, "with --db: only this match");
   parser.AddBool("json", &json, "print issues as JSON");
   int exit_code = kExitOk;
   if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
   if (!set.empty() || show) {
-    if (db.empty() || match.empty()) return UsageError("--set and --show need --db DB and --match M");
+    if (db.empty() || match.empty())
+      return UsageError("--set and --show need --db DB and --match M");
     if (!set.empty() && show) return UsageError("give --set or --show, not both");
     MatchSchemaCommand c;
     c.db = db;
@@ -167,15 +170,19 @@ int RunTagsImport(const std::vector<std::string>& args) {
   std::string db, file, format = "csv";
   bool raw = false;
   FlagParser parser(
-      "touchline tags import --db DB --match M --format csv|xml|metrica-csv|metrica-json --file "
+      "touchline tags import --db DB --match M --format "
+      "csv|xml|metrica-csv|metrica-json|touchline-events --file "
       "FILE [--analyst A]",
       "Imports a tag file in one transaction: either every tag is stored or none.");
   parser.AddString("db", &db, "tag database", true);
   parser.AddString("match", &c.match, "match name (created when missing)", true);
   parser.AddString("file", &file, "file to import", true);
-  parser.AddString("format", &format, "csv, xml (Sportscode), metrica-csv or metrica-json [csv]");
-  parser.AddString("analyst", &c.analyst,
-                   "analyst for tags whose file names none [metrica for Metrica files]");
+  parser.AddString(
+      "format", &format,
+      "csv, xml (Sportscode), metrica-csv, metrica-json or touchline-events (events.json) [csv]");
+  parser.AddString(
+      "analyst", &c.analyst,
+      "analyst for tags whose file names none [metrica for Metrica files, auto for events]");
   parser.AddString("video", &c.video_path, "video path stored with a newly created match");
   parser.AddBool(
       "raw-codes", &raw,
@@ -188,7 +195,7 @@ int RunTagsImport(const std::vector<std::string>& args) {
   auto f = TagFileFormatFromString(format);
   if (!f)
     return UsageError("--format: '" + format +
-                      "' is not one of csv, xml, metrica-csv, metrica-json");
+                      "' is not one of csv, xml, metrica-csv, metrica-json, touchline-events");
   c.db = db;
   c.file = file;
   c.format = *f;
@@ -351,7 +358,8 @@ int RunTagsQuery(const std::vector<std::string>& args) {
   parser.AddString("match", &c.match, "only this match");
   parser.AddString("clips", &clips, "cut one clip per hit into this directory");
   parser.AddString("video", &video, "video to cut from (default: the match's video path)");
-  parser.AddString("schema", &schema, "schema file for lead/lag (default: the match's own schema, else built-in)");
+  parser.AddString("schema", &schema,
+                   "schema file for lead/lag (default: the match's own schema, else built-in)");
   parser.AddBool("reencode", &c.clip_options.reencode,
                  "re-encode clips for frame-exact cuts (slower)");
   parser.AddString("ffmpeg", &c.clip_options.ffmpeg, "ffmpeg program [ffmpeg]");
@@ -415,10 +423,12 @@ int RunTagsMatch(const std::vector<std::string>& args) {
   parser.AddBool("json", &json, "list: JSON instead of a table");
   bool proxy = false;
   std::string media;
-  parser.AddBool("proxy", &proxy,
-                 "add/set-video: also make the seek-friendly proxy (VIDEO.proxy.mp4 + .proxy.json beside the "
-                 "video: keyframe every 5 frames, for fast frame stepping in the web UI)");
-  parser.AddString("media", &media, "with --proxy: the folder `serve --media` uses (the video is relative to it)");
+  parser.AddBool(
+      "proxy", &proxy,
+      "add/set-video: also make the seek-friendly proxy (VIDEO.proxy.mp4 + .proxy.json beside the "
+      "video: keyframe every 5 frames, for fast frame stepping in the web UI)");
+  parser.AddString("media", &media,
+                   "with --proxy: the folder `serve --media` uses (the video is relative to it)");
   int exit_code = kExitOk;
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (!ParseFlagsOrExit(parser, rest, &exit_code)) return exit_code;
@@ -449,12 +459,13 @@ int RunTagsMatch(const std::vector<std::string>& args) {
   if (!match) return ReportError(match.error());
   Json out = ToJson(*match);
   if (proxy) {
-    const std::filesystem::path file = media.empty() ? std::filesystem::path(c.video) : std::filesystem::path(media) / c.video;
+    const std::filesystem::path file =
+        media.empty() ? std::filesystem::path(c.video) : std::filesystem::path(media) / c.video;
     const double t0 = MonotonicSeconds();
     auto made = MakeSeekProxy(file, SeekProxyOptions{});
     if (!made) return ReportError(made.error());
-    LogInfo("proxy {}: {} frames{}, {:.1f} s", made->proxy.string(), made->frames, made->reused ? " (up to date, kept)" : "",
-            MonotonicSeconds() - t0);
+    LogInfo("proxy {}: {} frames{}, {:.1f} s", made->proxy.string(), made->frames,
+            made->reused ? " (up to date, kept)" : "", MonotonicSeconds() - t0);
     out["proxy"] = made->proxy.string();
     out["proxy_frames"] = made->frames;
   }
