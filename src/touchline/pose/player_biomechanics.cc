@@ -134,13 +134,18 @@ struct BallSample {
   std::optional<Point2> m;
 };
 
+// Median ball speed over samples whose time lies in [t_i + from_ms, t_i +
+// to_ms]; `b` is sorted by time, so only the neighbourhood of i is visited
+// (a match has ~10^5 ball samples).
 double MedianSpeed(const std::vector<BallSample>& b, const std::vector<double>& speed, size_t i,
                    double from_ms, double to_ms) {
   std::vector<double> v;
-  for (size_t j = 0; j < b.size(); ++j) {
+  auto take = [&](size_t j) {
     const double dt = b[j].time_ms - b[i].time_ms;
     if (dt >= from_ms && dt <= to_ms && std::isfinite(speed[j])) v.push_back(speed[j]);
-  }
+  };
+  for (size_t j = i + 1; j-- > 0 && b[j].time_ms - b[i].time_ms >= from_ms;) take(j);
+  for (size_t j = i + 1; j < b.size() && b[j].time_ms - b[i].time_ms <= to_ms; ++j) take(j);
   return Median(v).value_or(NAN);
 }
 
