@@ -108,17 +108,16 @@ Result<PoseEvalReport> EvaluatePose(const PoseEvalOptions& o) {
 }
 
 OrderedJson PoseEvalReport::ToJson() const {
-  auto opt = [](const std::optional<double>& v) { return v ? JsonOrNull(*v) : Json(); };
   OrderedJson j;
   j["instances"] = instances;
-  j["ap"] = opt(metrics.ap);
-  j["ap50"] = opt(metrics.ap50);
-  j["ap75"] = opt(metrics.ap75);
-  j["ap_medium"] = opt(metrics.ap_medium);
-  j["ap_large"] = opt(metrics.ap_large);
-  j["ar"] = opt(metrics.ar);
-  j["ar50"] = opt(metrics.ar50);
-  j["ar75"] = opt(metrics.ar75);
+  j["ap"] = JsonOrNull(metrics.ap);
+  j["ap50"] = JsonOrNull(metrics.ap50);
+  j["ap75"] = JsonOrNull(metrics.ap75);
+  j["ap_medium"] = JsonOrNull(metrics.ap_medium);
+  j["ap_large"] = JsonOrNull(metrics.ap_large);
+  j["ar"] = JsonOrNull(metrics.ar);
+  j["ar50"] = JsonOrNull(metrics.ar50);
+  j["ar75"] = JsonOrNull(metrics.ar75);
   j["boxes"] = std::string(ToString(boxes));
   j["images"] = images;
   j["predictions"] = predictions;

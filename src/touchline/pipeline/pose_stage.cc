@@ -21,12 +21,6 @@ Status PoseStageOptions::Validate() const {
   return biomechanics.Validate();
 }
 
-namespace {
-
-Json OptJson(const std::optional<double>& v) { return v ? JsonOrNull(*v) : Json(); }
-
-}  // namespace
-
 Result<PoseStageResult> RunPoseStage(const std::string& video, const std::filesystem::path& dir,
                                      const PoseStageOptions& o, const StopFlag* stop,
                                      RunOutcome* outcome) {
@@ -150,10 +144,10 @@ OrderedJson PoseSummaryJson(const PoseStageResult& r) {
     pj["team"] = p.team.empty() ? Json() : Json(p.team);
     pj["poses"] = p.samples;
     pj["reliable_poses"] = p.reliable_samples;
-    pj["trunk_lean_deg"] = OptJson(p.trunk_lean_deg);
-    pj["knee_flexion_deg"] = OptJson(p.knee_flexion_deg);
-    pj["arm_swing_amplitude_deg"] = OptJson(p.arm_swing_amplitude_deg);
-    pj["stride_frequency_hz"] = OptJson(p.stride_frequency_hz);
+    pj["trunk_lean_deg"] = JsonOrNull(p.trunk_lean_deg);
+    pj["knee_flexion_deg"] = JsonOrNull(p.knee_flexion_deg);
+    pj["arm_swing_amplitude_deg"] = JsonOrNull(p.arm_swing_amplitude_deg);
+    pj["stride_frequency_hz"] = JsonOrNull(p.stride_frequency_hz);
     if (p.fatigue) {
       pj["fatigue_index"] = {{"value", p.fatigue->value},
                              {"standard_error", p.fatigue->standard_error},
@@ -176,17 +170,17 @@ OrderedJson PoseSummaryJson(const PoseStageResult& r) {
     kj["kicking_leg"] = k.kicking_leg;
     kj["ball_speed_before_mps"] = JsonOrNull(k.ball_speed_before_mps);
     kj["ball_speed_after_mps"] = JsonOrNull(k.ball_speed_after_mps);
-    kj["plant_foot_distance_m"] = OptJson(k.plant_foot_distance_m);
+    kj["plant_foot_distance_m"] = JsonOrNull(k.plant_foot_distance_m);
     kj["plant_foot_distance_body_heights"] = JsonOrNull(k.plant_foot_distance_body_heights);
-    kj["knee_flexion_deg"] = OptJson(k.knee_flexion_deg);
-    kj["knee_velocity_dps"] = OptJson(k.knee_velocity_dps);
-    kj["approach_angle_deg"] = OptJson(k.approach_angle_deg);
+    kj["knee_flexion_deg"] = JsonOrNull(k.knee_flexion_deg);
+    kj["knee_velocity_dps"] = JsonOrNull(k.knee_velocity_dps);
+    kj["approach_angle_deg"] = JsonOrNull(k.approach_angle_deg);
     kj["towards_goal"] = k.towards_goal;
     if (k.goalkeeper) {
       kj["goalkeeper"] = {{"track_id", k.goalkeeper->track_id},
                           {"poses", k.goalkeeper->frames},
-                          {"knee_flexion_deg", OptJson(k.goalkeeper->knee_flexion_deg)},
-                          {"hand_height", OptJson(k.goalkeeper->hand_height)}};
+                          {"knee_flexion_deg", JsonOrNull(k.goalkeeper->knee_flexion_deg)},
+                          {"hand_height", JsonOrNull(k.goalkeeper->hand_height)}};
     } else {
       kj["goalkeeper"] = nullptr;
     }

@@ -523,17 +523,16 @@ Result<AgreementResult> RunStatsAgreement(const StatsAgreementCommand& c) {
 }
 
 Json AgreementJson(const StatsAgreementCommand& c, const AgreementResult& r) {
-  auto opt = [](const std::optional<double>& v) { return v ? JsonOrNull(*v) : Json(nullptr); };
   Json out = {
       {"method", std::string(ToString(c.method))},
       {"value", JsonOrNull(r.value)},
-      {"se", opt(r.se)},
+      {"se", JsonOrNull(r.se)},
       {"ci95", r.ci95 ? Json::array({(*r.ci95)[0], (*r.ci95)[1]}) : Json(nullptr)},
       {"observed", JsonOrNull(r.observed)},
       {"expected", JsonOrNull(r.expected)},
       {"n", r.n},
-      {"se0", opt(r.se0)},
-      {"z", opt(r.z)},
+      {"se0", JsonOrNull(r.se0)},
+      {"z", JsonOrNull(r.z)},
       {"label", std::string(LandisKochLabel(r.value))},
       {"weights", c.method == AgreementMethod::kCohen ? Json(std::string(ToString(c.weights)))
                                                       : Json(nullptr)},

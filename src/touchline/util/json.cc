@@ -36,8 +36,8 @@ Result<const Json*> JsonField(const Json& object, std::string_view key, std::str
 Result<double> JsonNumber(const Json& object, std::string_view key, std::string_view where) {
   TL_ASSIGN_OR_RETURN(const Json* v, JsonField(object, key, where));
   if (!v->is_number()) {
-    return ParseError(std::string(where) + ": field '" + std::string(key) + "': expected a number, got " +
-                      v->type_name());
+    return ParseError(std::string(where) + ": field '" + std::string(key) +
+                      "': expected a number, got " + v->type_name());
   }
   return v->get<double>();
 }
@@ -45,8 +45,8 @@ Result<double> JsonNumber(const Json& object, std::string_view key, std::string_
 Result<std::string> JsonString(const Json& object, std::string_view key, std::string_view where) {
   TL_ASSIGN_OR_RETURN(const Json* v, JsonField(object, key, where));
   if (!v->is_string()) {
-    return ParseError(std::string(where) + ": field '" + std::string(key) + "': expected a string, got " +
-                      v->type_name());
+    return ParseError(std::string(where) + ": field '" + std::string(key) +
+                      "': expected a string, got " + v->type_name());
   }
   return v->get<std::string>();
 }
@@ -55,5 +55,7 @@ Json JsonOrNull(double value) {
   if (!std::isfinite(value)) return Json(nullptr);
   return Json(value);
 }
+
+Json JsonOrNull(const std::optional<double>& value) { return value ? JsonOrNull(*value) : Json(); }
 
 }  // namespace touchline

@@ -3,10 +3,10 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
-
-#include <nlohmann/json.hpp>
 
 #include "touchline/util/status.h"
 
@@ -26,5 +26,7 @@ Result<const Json*> JsonField(const Json& object, std::string_view key, std::str
 
 // JSON value for a double that may be NaN/inf (written as null).
 Json JsonOrNull(double value);
+// The same for a value that may be absent (absent is null too).
+Json JsonOrNull(const std::optional<double>& value);
 
 }  // namespace touchline
