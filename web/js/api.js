@@ -59,7 +59,6 @@ export const api = {
   tags: (matchId) => request('GET', `/api/matches/${matchId}/tags`),
   changes: (matchId, since) => request('GET', `/api/matches/${matchId}/changes`, { query: { since } }),
   addTag: (matchId, tag) => request('POST', `/api/matches/${matchId}/tags`, { body: tag }),
-  updateTag: (id, tag) => request('PUT', `/api/tags/${id}`, { body: tag }),
   // RFC 7396 merge patch of some fields; `revision` makes a stale edit a 409.
   patchTag: (id, patch) => request('PATCH', `/api/tags/${id}`, { body: patch }),
   deleteTag: (id, analyst) => request('DELETE', `/api/tags/${id}`, { query: { analyst } }),

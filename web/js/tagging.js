@@ -283,13 +283,24 @@ export class TaggingPanel {
         for (const v of q.values) input.appendChild(new Option(v.value, v.value));
       } else {
         input = document.createElement('input');
-        input.placeholder = q.type === 'player' ? 'player label' : '';
+        if (q.type === 'player') {
+          input.placeholder = 'player label';
+          input.setAttribute('list', 'roster');
+          this.renderRoster();
+        }
       }
       input.dataset.qualifier = name;
       input.value = (tag.qualifiers || {})[name] || '';
       input.addEventListener('change', () => {
         // One qualifier only: the merge patch keeps every other one.
-        this.save(tag, { qualifiers: { [name]: input.value || null } });
+        const value = input.value.trim();
+        const patch = { qualifiers: { [name]: value || null } };
+        // The acting player is one of the players involved: naming them here
+        // adds them to the tag's players (first), in the same edit.
+        const current = this.app.tags.get(tag.id) || tag;
+        const players = current.players || [];
+        if (q.type === 'player' && value && !players.includes(value)) patch.players = [value, ...players];
+        this.save(tag, patch);
       });
       if (input.tagName === 'INPUT') {
         input.addEventListener('keydown', (e) => { if (e.key === 'Enter') { e.preventDefault(); input.blur(); } });
@@ -299,6 +310,21 @@ export class TaggingPanel {
     }
     if (names.length === 0) box.textContent = `${tag.code} has no qualifiers.`;
     this.renderLocation();
+  }
+
+  // Player labels already used in this match (players involved and player
+  // qualifiers of every tag), offered as suggestions for the Player qualifier.
+  renderRoster() {
+    const list = document.getElementById('roster');
+    if (!list) return;
+    const labels = new Set();
+    const playerQualifiers = [...this.qualifierDefs.values()].filter((q) => q.type === 'player').map((q) => q.name);
+    for (const t of this.app.tags.values()) {
+      for (const p of t.players || []) labels.add(p);
+      for (const q of playerQualifiers) if (t.qualifiers && t.qualifiers[q]) labels.add(t.qualifiers[q]);
+    }
+    const sorted = [...labels].sort((a, b) => a.localeCompare(b, undefined, { numeric: true }));
+    list.replaceChildren(...sorted.map((l) => new Option(l, l)));
   }
 
   renderEditor({ keepFocused = false } = {}) {

@@ -519,6 +519,38 @@ describe('coding a match', () => {
     }
   });
 
+  test('finding 10: the Player qualifier names one of the players involved, from the labels in use', async () => {
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
+    try {
+      const first = await makeTag(page, 72);
+      const patched = await h.api(server, TOKEN, 'PATCH', `/api/tags/${first}`, { analyst: 'dora', players: ['A10', 'B3'] });
+      assert.equal(patched.status, 200, patched.text);
+      await page.waitForFunction((tid) => (window.touchline.tags.get(tid).players || []).length === 2, first);
+      const id = await makeTag(page, 78);
+      await page.fill('#edit-players', 'B3');
+      await page.click('#edit-save');
+      await waitFor(async () => (await getTag(id)).players.length === 1, 'players saved');
+      // The labels already used in the match are offered for the qualifier.
+      const input = page.locator('#qualifiers input[data-qualifier="player"]');
+      assert.equal(await input.getAttribute('list'), 'roster');
+      const offered = await page.locator('#roster option').evaluateAll((os) => os.map((o) => o.value));
+      assert.ok(offered.includes('A10') && offered.includes('B3'), `${offered}`);
+      await input.fill('A10');
+      await page.keyboard.press('Enter');
+      const t = await waitFor(async () => { const x = await getTag(id); return x.qualifiers.player === 'A10' ? x : null; }, 'player saved');
+      // The acting player joins the players involved, first; the others stay.
+      assert.deepEqual(t.players, ['A10', 'B3']);
+      await page.waitForFunction(() => document.getElementById('edit-players').value === 'A10, B3');
+      // Naming someone already involved changes only the qualifier.
+      await input.fill('B3');
+      await page.keyboard.press('Enter');
+      const u = await waitFor(async () => { const x = await getTag(id); return x.qualifiers.player === 'B3' ? x : null; }, 'player changed');
+      assert.deepEqual(u.players, ['A10', 'B3']);
+    } finally {
+      await context.close();
+    }
+  });
+
   test('finding 1: two analysts editing the same field: the later one is told, nothing is overwritten', async () => {
     const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
     try {

@@ -2,13 +2,12 @@
 // by httplib's client (raw paths, no client-side normalisation).
 #include "touchline/server/api_server.h"
 
-#include "touchline/tagging/match_schema.h"
-
-#include <fstream>
-
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include <fstream>
+
+#include "touchline/tagging/match_schema.h"
 #include "touchline/tagging/tag_agreement.h"
 #include "touchline/testing/test_data.h"
 #include "touchline/util/json.h"
@@ -102,8 +101,8 @@ TEST(ApiServer, GeneratesTokenWhenNoneGiven) {
 TEST(ApiServer, RequestsWithoutTokenAreRefused) {
   TestServer t;
   ASSERT_TRUE(t.client);
-  for (const char* path : {"/api/status", "/api/matches", "/media/clips/match%20one.mp4",
-                           "/api/does-not-exist"}) {
+  for (const char* path :
+       {"/api/status", "/api/matches", "/media/clips/match%20one.mp4", "/api/does-not-exist"}) {
     auto res = t.client->Get(path);
     ASSERT_TRUE(res) << path;
     EXPECT_EQ(res->status, 401) << path;
@@ -115,9 +114,9 @@ TEST(ApiServer, RequestsWithoutTokenAreRefused) {
   EXPECT_EQ(wrong->status, 401);
   // The query parameter is accepted for media only (a <video src> cannot send headers).
   EXPECT_EQ(t.client->Get((std::string("/api/status?token=") + kToken).c_str())->status, 401);
-  EXPECT_EQ(t.client->Get((std::string("/media/clips/match%20one.mp4?token=") + kToken).c_str())
-                ->status,
-            200);
+  EXPECT_EQ(
+      t.client->Get((std::string("/media/clips/match%20one.mp4?token=") + kToken).c_str())->status,
+      200);
   // Both header forms work.
   EXPECT_EQ(t.client->Get("/api/status", t.Auth())->status, 200);
   EXPECT_EQ(t.client->Get("/api/status", {{"X-Touchline-Token", kToken}})->status, 200);
@@ -134,11 +133,11 @@ TEST(ApiServer, RequestsWithoutTokenAreRefused) {
 TEST(ApiServer, PathTraversalIsRefused) {
   TestServer t;
   ASSERT_TRUE(t.client);
-  for (const char* path : {"/media/../secret.txt", "/media/clips/../../secret.txt",
-                           "/media/%2e%2e/secret.txt", "/media/%2E%2E%2Fsecret.txt",
-                           "/media/clips%2f..%2f..%2fsecret.txt", "/media/%2Fetc%2Fpasswd",
-                           "/media//etc/passwd", "/media/escape.txt", "/media/..%5csecret.txt",
-                           "/media/%2e%2e%2f%2e%2e%2f%2e%2e%2fetc%2fpasswd"}) {
+  for (const char* path :
+       {"/media/../secret.txt", "/media/clips/../../secret.txt", "/media/%2e%2e/secret.txt",
+        "/media/%2E%2E%2Fsecret.txt", "/media/clips%2f..%2f..%2fsecret.txt",
+        "/media/%2Fetc%2Fpasswd", "/media//etc/passwd", "/media/escape.txt",
+        "/media/..%5csecret.txt", "/media/%2e%2e%2f%2e%2e%2f%2e%2e%2fetc%2fpasswd"}) {
     auto res = t.client->Get(path, t.Auth());
     ASSERT_TRUE(res) << path;
     EXPECT_TRUE(res->status == 403 || res->status == 400) << path << " -> " << res->status;
@@ -259,8 +258,9 @@ TEST(ApiServer, BadRequestsGetClearErrors) {
 TEST(ApiServer, TagLifecycleKeepsHistory) {
   TestServer t;
   ASSERT_TRUE(t.client);
-  auto match = t.Post("/api/matches", Json{{"name", "m1"}, {"video_path", "clips/match one.mp4"},
-                                           {"fps_hint", 25}});
+  auto match =
+      t.Post("/api/matches",
+             Json{{"name", "m1"}, {"video_path", "clips/match one.mp4"}, {"fps_hint", 25}});
   ASSERT_EQ(match->status, 201) << match->body;
   const Json m = BodyJson(match);
   EXPECT_EQ(m["video_url"], "/media/clips/match%20one.mp4");
@@ -287,6 +287,17 @@ TEST(ApiServer, TagLifecycleKeepsHistory) {
   Json edited = tag;
   edited["analyst"] = "bob";
   edited["start_ms"] = 1100.0;
+  // A whole-tag replacement must say which revision it replaces.
+  Json no_revision = edited;
+  no_revision.erase("revision");
+  auto refused = t.client->Put(tag_url.c_str(), t.Auth(), no_revision.dump(), "application/json");
+  ASSERT_EQ(refused->status, 428) << refused->body;
+  EXPECT_NE(refused->body.find("PATCH"), std::string::npos) << refused->body;
+  Json stale = edited;
+  stale["revision"] = tag["revision"].get<long long>() - 1;
+  auto conflict = t.client->Put(tag_url.c_str(), t.Auth(), stale.dump(), "application/json");
+  ASSERT_EQ(conflict->status, 409) << conflict->body;
+  EXPECT_DOUBLE_EQ(BodyJson(conflict)["tag"]["start_ms"].get<double>(), 1200.0);  // Unchanged.
   auto put = t.client->Put(tag_url.c_str(), t.Auth(), edited.dump(), "application/json");
   ASSERT_EQ(put->status, 200) << put->body;
   EXPECT_EQ(BodyJson(put)["analyst"], "alice");  // The author stays; bob is the editor.
@@ -325,8 +336,9 @@ TEST(ApiServer, PatchMergesFieldsAndRefusesStaleRevisions) {
   auto match = t.Post("/api/matches", Json{{"name", "m1"}});
   ASSERT_EQ(match->status, 201) << match->body;
   const std::string base = "/api/matches/" + std::to_string(BodyJson(match)["id"].get<long long>());
-  auto created = t.Post(base + "/tags", Json{{"analyst", "alice"}, {"code", "attacking.pass"},
-                                             {"start_ms", 1000.0}, {"notes", "n"}});
+  auto created = t.Post(
+      base + "/tags",
+      Json{{"analyst", "alice"}, {"code", "attacking.pass"}, {"start_ms", 1000.0}, {"notes", "n"}});
   ASSERT_EQ(created->status, 201) << created->body;
   const Json tag = BodyJson(created);
   const std::string url = "/api/tags/" + std::to_string(tag["id"].get<long long>());
@@ -337,8 +349,8 @@ TEST(ApiServer, PatchMergesFieldsAndRefusesStaleRevisions) {
   ASSERT_EQ(a->status, 200) << a->body;
   auto b = patch(Json{{"analyst", "bob"}, {"qualifiers", {{"body_part", "right_foot"}}}});
   ASSERT_EQ(b->status, 200) << b->body;
-  auto c = patch(Json{{"analyst", "bob"}, {"qualifiers", {{"player", "A7"}}}, {"x_m", 10.0},
-                      {"y_m", 20.0}});
+  auto c = patch(
+      Json{{"analyst", "bob"}, {"qualifiers", {{"player", "A7"}}}, {"x_m", 10.0}, {"y_m", 20.0}});
   ASSERT_EQ(c->status, 200) << c->body;
   Json now = BodyJson(c);
   EXPECT_EQ(now["qualifiers"],
@@ -347,8 +359,11 @@ TEST(ApiServer, PatchMergesFieldsAndRefusesStaleRevisions) {
   EXPECT_EQ(now["analyst"], "alice");  // The author stays.
   EXPECT_DOUBLE_EQ(now["x_m"].get<double>(), 10.0);
 
-  auto removed = patch(Json{{"analyst", "bob"}, {"qualifiers", {{"outcome", nullptr}}},
-                            {"x_m", nullptr}, {"y_m", nullptr}, {"revision", now["revision"]}});
+  auto removed = patch(Json{{"analyst", "bob"},
+                            {"qualifiers", {{"outcome", nullptr}}},
+                            {"x_m", nullptr},
+                            {"y_m", nullptr},
+                            {"revision", now["revision"]}});
   ASSERT_EQ(removed->status, 200) << removed->body;
   EXPECT_EQ(BodyJson(removed)["qualifiers"], (Json{{"body_part", "right_foot"}, {"player", "A7"}}));
   EXPECT_TRUE(BodyJson(removed)["x_m"].is_null());
@@ -358,16 +373,20 @@ TEST(ApiServer, PatchMergesFieldsAndRefusesStaleRevisions) {
   ASSERT_EQ(stale->status, 409) << stale->body;
   EXPECT_EQ(BodyJson(stale)["tag"]["revision"], BodyJson(removed)["revision"]);
   EXPECT_EQ(BodyJson(stale)["tag"]["notes"], "n");
-  EXPECT_EQ(patch(Json{{"notes", "x"}})->status, 400);                          // No editor.
-  EXPECT_EQ(patch(Json{{"analyst", "bob"}, {"start_ms", -5}})->status, 400);    // Invalid result.
+  EXPECT_EQ(patch(Json{{"notes", "x"}})->status, 400);                        // No editor.
+  EXPECT_EQ(patch(Json{{"analyst", "bob"}, {"start_ms", -5}})->status, 400);  // Invalid result.
   EXPECT_EQ(patch(Json{{"analyst", "bob"}, {"revision", "old"}})->status, 400);
-  EXPECT_EQ(t.client->Patch("/api/tags/999", t.Auth(), Json{{"analyst", "bob"}}.dump(),
-                            "application/json")->status, 404);
+  EXPECT_EQ(
+      t.client
+          ->Patch("/api/tags/999", t.Auth(), Json{{"analyst", "bob"}}.dump(), "application/json")
+          ->status,
+      404);
   auto history = t.client->Get((url + "/history").c_str(), t.Auth());
   const Json h = BodyJson(history)["history"];
   ASSERT_EQ(h.size(), 5u);
   EXPECT_EQ(h[2]["before"]["qualifiers"], (Json{{"outcome", "success"}}));
-  EXPECT_EQ(h[2]["after"]["qualifiers"], (Json{{"outcome", "success"}, {"body_part", "right_foot"}}));
+  EXPECT_EQ(h[2]["after"]["qualifiers"],
+            (Json{{"outcome", "success"}, {"body_part", "right_foot"}}));
 }
 
 // Review fixture: alice and bob tag three events (doc: hand-made case).
@@ -382,11 +401,14 @@ struct ReviewFixture : TestServer {
     auto match = Post("/api/matches", Json{{"name", "review"}});
     base = "/api/matches/" + std::to_string(BodyJson(match)["id"].get<long long>());
     const std::vector<std::tuple<std::string, std::string, double>> tags = {
-        {"alice", "attacking.pass.short", 1000}, {"bob", "attacking.pass.short", 1200},
-        {"alice", "attacking.shot.open_play", 5000}, {"alice", "attacking.pass.short", 9000},
+        {"alice", "attacking.pass.short", 1000},
+        {"bob", "attacking.pass.short", 1200},
+        {"alice", "attacking.shot.open_play", 5000},
+        {"alice", "attacking.pass.short", 9000},
         {"bob", "attacking.pass.long", 9100}};
     for (const auto& [analyst, code, start] : tags) {
-      auto r = Post(base + "/tags", Json{{"analyst", analyst}, {"code", code}, {"start_ms", start}});
+      auto r =
+          Post(base + "/tags", Json{{"analyst", analyst}, {"code", code}, {"start_ms", start}});
       EXPECT_EQ(r->status, 201) << r->body;
     }
   }
@@ -395,7 +417,8 @@ struct ReviewFixture : TestServer {
 TEST(ApiServer, AgreementMatchesTheLibraryAndListsDisagreements) {
   ReviewFixture t;
   ASSERT_TRUE(t.client);
-  auto res = t.client->Get((t.base + "/agreement?raters=alice,bob&tolerance_s=1").c_str(), t.Auth());
+  auto res =
+      t.client->Get((t.base + "/agreement?raters=alice,bob&tolerance_s=1").c_str(), t.Auth());
   ASSERT_EQ(res->status, 200) << res->body;
   const Json report = BodyJson(res);
   EXPECT_EQ(report["events"], 3);
@@ -412,7 +435,8 @@ TEST(ApiServer, AgreementMatchesTheLibraryAndListsDisagreements) {
     return tags;
   };
   tagging::TagAgreementOptions options;
-  auto expected = tagging::ComputeTagAgreement({list("alice"), list("bob")}, {"alice", "bob"}, options);
+  auto expected =
+      tagging::ComputeTagAgreement({list("alice"), list("bob")}, {"alice", "bob"}, options);
   ASSERT_TRUE(expected.has_value()) << expected.error().ToString();
   Json expected_json = tagging::ToJson(*expected);
   Json without_list = report;
@@ -433,17 +457,19 @@ TEST(ApiServer, AgreementMatchesTheLibraryAndListsDisagreements) {
   EXPECT_EQ(BodyJson(level2)["disagreements"].size(), 1u);
 
   EXPECT_EQ(t.client->Get((t.base + "/agreement?raters=alice").c_str(), t.Auth())->status, 400);
-  EXPECT_EQ(t.client->Get((t.base + "/agreement?raters=alice,nobody").c_str(), t.Auth())->status, 404);
+  EXPECT_EQ(t.client->Get((t.base + "/agreement?raters=alice,nobody").c_str(), t.Auth())->status,
+            404);
   EXPECT_EQ(t.client->Get((t.base + "/agreement").c_str(), t.Auth())->status, 400);
-  EXPECT_EQ(
-      t.client->Get((t.base + "/agreement?raters=alice,bob&tolerance_s=-1").c_str(), t.Auth())->status,
-      400);
+  EXPECT_EQ(t.client->Get((t.base + "/agreement?raters=alice,bob&tolerance_s=-1").c_str(), t.Auth())
+                ->status,
+            400);
 }
 
 TEST(ApiServer, QueryReturnsClipWindowsWithLeadAndLag) {
   ReviewFixture t;
   ASSERT_TRUE(t.client);
-  auto res = t.client->Get((t.base + "/query?where=code%20%5E%3D%20attacking.pass").c_str(), t.Auth());
+  auto res =
+      t.client->Get((t.base + "/query?where=code%20%5E%3D%20attacking.pass").c_str(), t.Auth());
   ASSERT_EQ(res->status, 200) << res->body;
   const Json hits = BodyJson(res)["hits"];
   ASSERT_EQ(hits.size(), 4u) << hits.dump();
@@ -454,7 +480,8 @@ TEST(ApiServer, QueryReturnsClipWindowsWithLeadAndLag) {
   EXPECT_DOUBLE_EQ(hits[2]["clip_start_ms"].get<double>(), 6000);
   EXPECT_DOUBLE_EQ(hits[2]["clip_end_ms"].get<double>(), 12000);
 
-  auto shots = t.client->Get((t.base + "/query?where=code%20%5E%3D%20attacking.shot").c_str(), t.Auth());
+  auto shots =
+      t.client->Get((t.base + "/query?where=code%20%5E%3D%20attacking.shot").c_str(), t.Auth());
   const Json shot_hits = BodyJson(shots)["hits"];
   ASSERT_EQ(shot_hits.size(), 1u);
   // Shots: lead 8 s, lag 4 s.
@@ -495,11 +522,13 @@ TEST(ApiServer, AMatchWithItsOwnSchemaGetsItsButtonsAndClipWindows) {
   const Json own_body = BodyJson(own);  // Kept alive: the loop ranges over a part of it.
   for (const auto& c : own_body["codes"]) has_z = has_z || c["hotkey"].get<std::string>() == "z";
   EXPECT_TRUE(has_z) << own->body;
-  auto fallback = t.client->Get(("/api/matches/" + std::to_string(other_id) + "/schema").c_str(), t.Auth());
+  auto fallback =
+      t.client->Get(("/api/matches/" + std::to_string(other_id) + "/schema").c_str(), t.Auth());
   EXPECT_EQ(BodyJson(fallback)["source"], "server");
   EXPECT_EQ(BodyJson(fallback)["name"], "touchline-builtin");
   // Query clip windows follow the match's lead/lag: 1 s / 2 s for passes.
-  auto res = t.client->Get((t.base + "/query?where=code%20%5E%3D%20attacking.pass").c_str(), t.Auth());
+  auto res =
+      t.client->Get((t.base + "/query?where=code%20%5E%3D%20attacking.pass").c_str(), t.Auth());
   ASSERT_EQ(res->status, 200) << res->body;
   const Json hits = BodyJson(res)["hits"];
   ASSERT_EQ(hits.size(), 4u);
@@ -517,8 +546,9 @@ TEST(ApiServer, ExportsCsvAndSportscodeXml) {
   EXPECT_NE(csv->body.find("attacking.shot.open_play"), std::string::npos);
   EXPECT_NE(csv->body.find("bob"), std::string::npos);
 
-  auto xml = t.client->Get((t.base + "/export?format=sportscode&where=code%20%5E%3D%20attacking.shot").c_str(),
-                           t.Auth());
+  auto xml = t.client->Get(
+      (t.base + "/export?format=sportscode&where=code%20%5E%3D%20attacking.shot").c_str(),
+      t.Auth());
   ASSERT_EQ(xml->status, 200) << xml->body;
   EXPECT_EQ(xml->get_header_value("Content-Type"), "application/xml");
   EXPECT_NE(xml->body.find("attacking.shot.open_play"), std::string::npos);

@@ -1,9 +1,9 @@
 // Routes over the tag store: matches, analysts, tags (create, read, update,
 // delete, history) and the changes-since feed that keeps other analysts'
 // timeline lanes fresh.
-#include <map>
-
 #include <fmt/format.h>
+
+#include <map>
 
 #include "touchline/server/internal/http_util.h"
 #include "touchline/util/strings.h"
@@ -124,7 +124,8 @@ void RegisterTagRoutes(httplib::Server& http, ServerState& state) {
   http.Post("/api/analysts", Locked(state, [&state](const auto& req, auto& res) -> Status {
               TL_ASSIGN_OR_RETURN(Json body, ParseJsonBody(req));
               Json named = body;
-              if (!named.contains("analyst") && named.contains("name")) named["analyst"] = body["name"];
+              if (!named.contains("analyst") && named.contains("name"))
+                named["analyst"] = body["name"];
               TL_ASSIGN_OR_RETURN(Analyst analyst, AnalystFromBody(*state.store, named));
               ReplyJson(res, 200, tagging::ToJson(analyst));
               return OkStatus();
@@ -173,21 +174,57 @@ void RegisterTagRoutes(httplib::Server& http, ServerState& state) {
              return OkStatus();
            }));
 
-  // Edit: the body is the whole new tag; "analyst" names who edits. The tag
-  // keeps its author; the old version goes to the history.
-  http.Put(R"(/api/tags/(\d+))", Locked(state, [&state](const auto& req, auto& res) -> Status {
-             TL_ASSIGN_OR_RETURN(auto id, PathId(req));
-             TL_ASSIGN_OR_RETURN(Tag existing, state.store->GetTag(id));
-             TL_ASSIGN_OR_RETURN(Json body, ParseJsonBody(req));
-             TL_ASSIGN_OR_RETURN(Analyst editor, AnalystFromBody(*state.store, body));
-             TL_ASSIGN_OR_RETURN(Tag tag, TagFromBody(body, existing.match_id, existing.analyst_id));
-             tag.id = id;
-             if (!body.contains("session_id")) tag.session_id = existing.session_id;
-             TL_ASSIGN_OR_RETURN(Tag stored, state.store->UpdateTag(tag, editor.id));
-             TL_ASSIGN_OR_RETURN(auto names, AnalystNames(*state.store));
-             ReplyJson(res, 200, TagToApiJson(stored, names));
-             return OkStatus();
-           }));
+  // Replace: the body is the whole new tag plus "analyst" (the editor) and
+  // "revision", the revision the client read. A full replacement without the
+  // revision it replaces would silently drop what another analyst changed
+  // meanwhile, so the revision is required (428 without it, 409 when stale,
+  // with the current tag). The tag keeps its author; the old version goes to
+  // the history. The write is a compare-and-swap on the revision.
+  http.Put(
+      R"(/api/tags/(\d+))", Locked(state, [&state](const auto& req, auto& res) -> Status {
+        TL_ASSIGN_OR_RETURN(auto id, PathId(req));
+        TL_ASSIGN_OR_RETURN(Json body, ParseJsonBody(req));
+        TL_ASSIGN_OR_RETURN(Analyst editor, AnalystFromBody(*state.store, body));
+        const auto rev = body.find("revision");
+        if (rev == body.end() || rev->is_null()) {
+          ReplyJson(
+              res, 428,
+              Json{{"error",
+                    fmt::format("PUT /api/tags/{} replaces the whole tag: send the "
+                                "\"revision\" it was read at, or use PATCH for a field-level edit",
+                                id)}});
+          return OkStatus();
+        }
+        if (!rev->is_number_integer()) {
+          return InvalidArgument("request body: field 'revision': expected an integer");
+        }
+        const auto client_revision = rev->get<tagging::revision_t>();
+        TL_ASSIGN_OR_RETURN(Tag existing, state.store->GetTag(id));
+        TL_ASSIGN_OR_RETURN(auto names, AnalystNames(*state.store));
+        auto conflict = [&](const Tag& current) {
+          ReplyJson(res, 409,
+                    Json{{"error", fmt::format("tag {} changed since revision {} (now {})", id,
+                                               client_revision, current.revision)},
+                         {"tag", TagToApiJson(current, names)}});
+        };
+        if (client_revision != existing.revision) {
+          conflict(existing);
+          return OkStatus();
+        }
+        TL_ASSIGN_OR_RETURN(Tag tag, TagFromBody(body, existing.match_id, existing.analyst_id));
+        tag.id = id;
+        if (!body.contains("session_id")) tag.session_id = existing.session_id;
+        auto stored = state.store->UpdateTagIfRevision(tag, client_revision, editor.id);
+        if (!stored) {
+          if (stored.error().code != ErrorCode::kFailedPrecondition)
+            return std::unexpected(stored.error());
+          TL_ASSIGN_OR_RETURN(Tag current, state.store->GetTag(id));
+          conflict(current);
+          return OkStatus();
+        }
+        ReplyJson(res, 200, TagToApiJson(*stored, names));
+        return OkStatus();
+      }));
 
   // Field-level edit: the body is an RFC 7396 JSON Merge Patch of the tag
   // ({"qualifiers": {"outcome": "success"}} sets one qualifier and keeps the
@@ -197,49 +234,48 @@ void RegisterTagRoutes(httplib::Server& http, ServerState& state) {
   // patch is applied to the latest version. The read-merge-write runs as a
   // compare-and-swap on the revision (UpdateTagIfRevision), so an edit from
   // another process between the read and the write is never overwritten.
-  http.Patch(R"(/api/tags/(\d+))", Locked(state, [&state](const auto& req, auto& res) -> Status {
-               TL_ASSIGN_OR_RETURN(auto id, PathId(req));
-               TL_ASSIGN_OR_RETURN(Json body, ParseJsonBody(req));
-               TL_ASSIGN_OR_RETURN(Analyst editor, AnalystFromBody(*state.store, body));
-               std::optional<tagging::revision_t> client_revision;
-               if (auto it = body.find("revision"); it != body.end() && !it->is_null()) {
-                 if (!it->is_number_integer()) {
-                   return InvalidArgument("request body: field 'revision': expected an integer");
-                 }
-                 client_revision = it->get<tagging::revision_t>();
-               }
-               Json patch = body;
-               for (const char* owned : {"analyst", "revision", "id", "match_id", "analyst_id",
-                                         "created_at", "updated_at"}) {
-                 patch.erase(owned);
-               }
-               constexpr int kAttempts = 5;
-               for (int attempt = 0;; ++attempt) {
-                 TL_ASSIGN_OR_RETURN(Tag current, state.store->GetTag(id));
-                 TL_ASSIGN_OR_RETURN(auto names, AnalystNames(*state.store));
-                 if (client_revision && *client_revision != current.revision) {
-                   ReplyJson(res, 409,
-                             Json{{"error", fmt::format("tag {} changed since revision {} (now {})",
-                                                        id, *client_revision, current.revision)},
-                                  {"tag", TagToApiJson(current, names)}});
-                   return OkStatus();
-                 }
-                 Json merged = tagging::ToJson(current);
-                 merged.merge_patch(patch);
-                 TL_ASSIGN_OR_RETURN(Tag tag,
-                                     TagFromBody(merged, current.match_id, current.analyst_id));
-                 tag.id = id;
-                 auto stored = state.store->UpdateTagIfRevision(tag, current.revision, editor.id);
-                 if (stored) {
-                   ReplyJson(res, 200, TagToApiJson(*stored, names));
-                   return OkStatus();
-                 }
-                 if (stored.error().code != ErrorCode::kFailedPrecondition ||
-                     attempt + 1 >= kAttempts) {
-                   return std::unexpected(stored.error());
-                 }
-               }
-             }));
+  http.Patch(
+      R"(/api/tags/(\d+))", Locked(state, [&state](const auto& req, auto& res) -> Status {
+        TL_ASSIGN_OR_RETURN(auto id, PathId(req));
+        TL_ASSIGN_OR_RETURN(Json body, ParseJsonBody(req));
+        TL_ASSIGN_OR_RETURN(Analyst editor, AnalystFromBody(*state.store, body));
+        std::optional<tagging::revision_t> client_revision;
+        if (auto it = body.find("revision"); it != body.end() && !it->is_null()) {
+          if (!it->is_number_integer()) {
+            return InvalidArgument("request body: field 'revision': expected an integer");
+          }
+          client_revision = it->get<tagging::revision_t>();
+        }
+        Json patch = body;
+        for (const char* owned :
+             {"analyst", "revision", "id", "match_id", "analyst_id", "created_at", "updated_at"}) {
+          patch.erase(owned);
+        }
+        constexpr int kAttempts = 5;
+        for (int attempt = 0;; ++attempt) {
+          TL_ASSIGN_OR_RETURN(Tag current, state.store->GetTag(id));
+          TL_ASSIGN_OR_RETURN(auto names, AnalystNames(*state.store));
+          if (client_revision && *client_revision != current.revision) {
+            ReplyJson(res, 409,
+                      Json{{"error", fmt::format("tag {} changed since revision {} (now {})", id,
+                                                 *client_revision, current.revision)},
+                           {"tag", TagToApiJson(current, names)}});
+            return OkStatus();
+          }
+          Json merged = tagging::ToJson(current);
+          merged.merge_patch(patch);
+          TL_ASSIGN_OR_RETURN(Tag tag, TagFromBody(merged, current.match_id, current.analyst_id));
+          tag.id = id;
+          auto stored = state.store->UpdateTagIfRevision(tag, current.revision, editor.id);
+          if (stored) {
+            ReplyJson(res, 200, TagToApiJson(*stored, names));
+            return OkStatus();
+          }
+          if (stored.error().code != ErrorCode::kFailedPrecondition || attempt + 1 >= kAttempts) {
+            return std::unexpected(stored.error());
+          }
+        }
+      }));
 
   http.Delete(R"(/api/tags/(\d+))", Locked(state, [&state](const auto& req, auto& res) -> Status {
                 TL_ASSIGN_OR_RETURN(auto id, PathId(req));
