@@ -24,6 +24,7 @@
 #include "touchline/team/team_classifier.h"
 #include "touchline/team/team_voter.h"
 #include "touchline/team/torso_color.h"
+#include "touchline/track/ball_tracker.h"
 #include "touchline/track/camera_motion.h"
 #include "touchline/track/tracker.h"
 #include "touchline/util/file.h"
@@ -34,10 +35,6 @@
 
 namespace touchline {
 namespace {
-
-// Ball track ids live in their own range so they never collide with the
-// player tracker's ids (which count up from 1).
-constexpr track_id_t kFirstBallTrackId = 1000000;
 
 // Per-frame latency histogram: bounded memory whatever the match length.
 class LatencyHistogram {
@@ -74,82 +71,6 @@ class StageClock {
  private:
   std::map<std::string, double>* totals_;
   double start_ = 0;
-};
-
-// One online ball track: the detection nearest to where the ball was, within
-// a physically plausible reach; a new track when the ball reappears far away
-// or after ball_max_lost_ms without a ball.
-class OnlineBallTracker {
- public:
-  explicit OnlineBallTracker(const AnalyzeOptions& o) : o_(o) {}
-  void Reset() { active_ = false; }
-  std::optional<TrackingRow> Update(const std::vector<Detection>& balls, time_ms_t time_ms,
-                                    const std::optional<Homography>& h) {
-    if (active_ && time_ms - last_ms_ > o_.ball_max_lost_ms) active_ = false;
-    const Detection* best = nullptr;
-    double best_cost = 1e18;
-    for (const auto& d : balls) {
-      double cost = -d.score;
-      if (active_) {
-        const Point2 c = d.box.Center();
-        const double dist_px = std::hypot(c.x - last_px_.x, c.y - last_px_.y);
-        bool plausible = dist_px <= o_.max_ball_jump_px;
-        if (h && last_m_) {
-          if (auto p = ProjectToPitch(*h, {c.x, c.y})) {
-            const double dist_m = std::hypot(p->x - last_m_->x, p->y - last_m_->y);
-            plausible = plausible && dist_m <= o_.max_ball_speed_mps * (time_ms - last_ms_) / 1000.0 + 1.0;
-          }
-        }
-        if (!plausible) continue;
-        cost = dist_px / o_.max_ball_jump_px - d.score;
-      }
-      if (cost < best_cost) {
-        best_cost = cost;
-        best = &d;
-      }
-    }
-    if (!best && !active_ && !balls.empty()) {
-      best = &*std::max_element(balls.begin(), balls.end(),
-                                [](const Detection& a, const Detection& b) { return a.score < b.score; });
-    }
-    if (!best) return std::nullopt;
-    if (!active_) {
-      id_ = next_id_++;
-      active_ = true;
-      last_m_.reset();
-    }
-    TrackingRow row;
-    row.track_id = id_;
-    row.role = Role::kBall;
-    row.box = best->box;
-    const Point2 c = best->box.Center();
-    // The ball's "foot point" is its centre: it is usually on or near the
-    // ground, and its box is a few pixels tall.
-    row.foot_px = c;
-    row.confidence = best->score;
-    if (h) {
-      if (auto p = ProjectToPitch(*h, {c.x, c.y})) {
-        row.x_m = p->x;
-        row.y_m = p->y;
-        if (last_m_ && time_ms > last_ms_) {
-          row.speed_mps = std::hypot(p->x - last_m_->x, p->y - last_m_->y) / ((time_ms - last_ms_) / 1000.0);
-        }
-        last_m_ = *p;
-      }
-    }
-    last_px_ = {c.x, c.y};
-    last_ms_ = time_ms;
-    return row;
-  }
-
- private:
-  const AnalyzeOptions& o_;
-  bool active_ = false;
-  track_id_t id_ = kInvalidTrackId;
-  track_id_t next_id_ = kFirstBallTrackId;
-  cv::Point2d last_px_;
-  std::optional<cv::Point2d> last_m_;
-  time_ms_t last_ms_ = 0;
 };
 
 struct OnlineTrack {
@@ -390,7 +311,11 @@ Status RunPasses(AnalyzeOptions o, const StopFlag* stop, AnalyzeSummary& summary
   PitchTracker pitch_tracker(pitch, o.pitch_tracker);
   CameraMotionTracker camera_motion(o.camera_motion);
   TeamVoter voter(o.voter);
-  OnlineBallTracker ball(o);
+  GreedyBallOptions ball_options;
+  ball_options.max_speed_mps = o.max_ball_speed_mps;
+  ball_options.max_jump_px = o.max_ball_jump_px;
+  ball_options.max_lost_ms = o.ball_max_lost_ms;
+  auto ball = MakeGreedyBallTracker(ball_options);
   std::optional<TeamModel> team_model;
   std::vector<LabColor> team_samples;
   int team_sample_frames = 0;
@@ -449,7 +374,7 @@ Status RunPasses(AnalyzeOptions o, const StopFlag* stop, AnalyzeSummary& summary
       tracker->Reset();
       camera_motion.Reset();
       pitch_tracker.Reset();
-      ball.Reset();
+      ball->Reset();
       online.clear();
       if (realtime) renderer.Reset();
       LogInfo("camera cut at frame {} ({:.0f} ms)", frame.index, frame.time_ms);
@@ -659,11 +584,16 @@ Status RunPasses(AnalyzeOptions o, const StopFlag* stop, AnalyzeSummary& summary
     for (int t = 0; t < 2; ++t) {
       if (x_n[t] > 0) team_mean_x[t] = x_sum[t] / x_n[t];
     }
-    if (auto b = ball.Update(balls, frame.time_ms, h)) {
-      b->frame = frame.index;
-      b->time_ms = frame.time_ms;
-      rows.push_back(*b);
-    }
+    BallFrame ball_frame;
+    ball_frame.frame = frame.index;
+    ball_frame.time_ms = frame.time_ms;
+    ball_frame.balls = balls;
+    ball_frame.people = people;
+    ball_frame.homography = h;
+    ball_frame.image_from_previous = motion;
+    ball_frame.image = &frame.image;
+    TL_ASSIGN_OR_RETURN(auto ball_row, ball->Update(ball_frame));
+    if (ball_row) rows.push_back(*ball_row);
     clock.Stop("track");
 
     clock.Start();
