@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -15,15 +14,18 @@ Status PitchLineOptions::Validate() const {
   if (max_saturation < 0 || max_saturation > 255) {
     return InvalidArgument("pitch_tracker.lines.max_saturation must be in [0, 255]");
   }
-  if (grass_dilation_px < 0) return InvalidArgument("pitch_tracker.lines.grass_dilation_px must be >= 0");
-  if (min_component_px < 0) return InvalidArgument("pitch_tracker.lines.min_component_px must be >= 0");
+  if (grass_dilation_px < 0)
+    return InvalidArgument("pitch_tracker.lines.grass_dilation_px must be >= 0");
+  if (min_component_px < 0)
+    return InvalidArgument("pitch_tracker.lines.min_component_px must be >= 0");
   if (!(min_grass_share >= 0 && min_grass_share <= 1)) {
     return InvalidArgument("pitch_tracker.lines.min_grass_share must be in [0, 1]");
   }
   if (min_saturation_drop < 0 || min_saturation_drop > 255) {
     return InvalidArgument("pitch_tracker.lines.min_saturation_drop must be in [0, 255]");
   }
-  if (grass_window_px < 3) return InvalidArgument("pitch_tracker.lines.grass_window_px must be >= 3");
+  if (grass_window_px < 3)
+    return InvalidArgument("pitch_tracker.lines.grass_window_px must be >= 3");
   return OkStatus();
 }
 
@@ -34,15 +36,19 @@ Status PitchTrackerOptions::Validate() const {
   if (!(feature_quality > 0 && feature_quality < 1)) {
     return InvalidArgument("pitch_tracker.feature_quality must be in (0, 1)");
   }
-  if (feature_spacing_px < 1) return InvalidArgument("pitch_tracker.feature_spacing_px must be >= 1");
-  if (!(ransac_threshold_px > 0)) return InvalidArgument("pitch_tracker.ransac_threshold_px must be > 0");
+  if (feature_spacing_px < 1)
+    return InvalidArgument("pitch_tracker.feature_spacing_px must be >= 1");
+  if (!(ransac_threshold_px > 0))
+    return InvalidArgument("pitch_tracker.ransac_threshold_px must be > 0");
   if (min_inliers < 4) return InvalidArgument("pitch_tracker.min_inliers must be >= 4");
   for (double g : refine_gates_px) {
     if (!(g > 0)) return InvalidArgument("pitch_tracker.refine_gates_px must all be > 0");
   }
-  if (min_refine_samples < 8) return InvalidArgument("pitch_tracker.min_refine_samples must be >= 8");
+  if (min_refine_samples < 8)
+    return InvalidArgument("pitch_tracker.min_refine_samples must be >= 8");
   if (!(sample_spacing_m > 0)) return InvalidArgument("pitch_tracker.sample_spacing_m must be > 0");
-  if (!(alignment_band_px > 0)) return InvalidArgument("pitch_tracker.alignment_band_px must be > 0");
+  if (!(alignment_band_px > 0))
+    return InvalidArgument("pitch_tracker.alignment_band_px must be > 0");
   if (!(min_valid_alignment >= 0 && min_valid_alignment <= 1)) {
     return InvalidArgument("pitch_tracker.min_valid_alignment must be in [0, 1]");
   }
@@ -108,7 +114,8 @@ cv::Mat DetectPitchLinePixels(const cv::Mat& bgr, const std::vector<Box>& exclud
   if (o.min_saturation_drop > 0) {
     cv::Mat channels[3];
     cv::split(hsv, channels);
-    cv::boxFilter(channels[1], local_saturation, CV_8U, cv::Size(o.grass_window_px, o.grass_window_px));
+    cv::boxFilter(channels[1], local_saturation, CV_8U,
+                  cv::Size(o.grass_window_px, o.grass_window_px));
   }
   // The pitch is the largest grass region with its holes (lines, players)
   // filled: green seats, banners and the grass strip under the boards stay out.
@@ -139,7 +146,8 @@ cv::Mat DetectPitchLinePixels(const cv::Mat& bgr, const std::vector<Box>& exclud
     const uchar* local_s = local_saturation.empty() ? nullptr : local_saturation.ptr<uchar>(r);
     auto* m = mask.ptr<uchar>(r);
     for (int c = 0; c < bgr.cols; ++c) {
-      const bool pale = h[c][1] <= o.max_saturation || (local_s && h[c][1] + o.min_saturation_drop <= local_s[c]);
+      const bool pale =
+          h[c][1] <= o.max_saturation || (local_s && h[c][1] + o.min_saturation_drop <= local_s[c]);
       if (t[c] >= o.min_contrast && pale && g[c] && (!share || share[c] >= min_share)) {
         m[c] = 255;
       }
@@ -157,10 +165,10 @@ cv::Mat DetectPitchLinePixels(const cv::Mat& bgr, const std::vector<Box>& exclud
     }
   }
   for (const Box& b : exclude) {
-    const cv::Rect r = cv::Rect(static_cast<int>(std::floor(b.x_px)), static_cast<int>(std::floor(b.y_px)),
-                                static_cast<int>(std::ceil(b.w_px)) + 1,
-                                static_cast<int>(std::ceil(b.h_px)) + 1) &
-                       cv::Rect(0, 0, mask.cols, mask.rows);
+    const cv::Rect r =
+        cv::Rect(static_cast<int>(std::floor(b.x_px)), static_cast<int>(std::floor(b.y_px)),
+                 static_cast<int>(std::ceil(b.w_px)) + 1, static_cast<int>(std::ceil(b.h_px)) + 1) &
+        cv::Rect(0, 0, mask.cols, mask.rows);
     if (r.area() > 0) mask(r).setTo(0);
   }
   return mask;
@@ -292,10 +300,19 @@ cv::Mat WorkingGray(const cv::Mat& bgr, double scale) {
 }  // namespace
 
 PitchTrackState PitchTracker::Finish(const cv::Mat& bgr, const Homography& h,
-                                     const std::vector<Box>& players, bool tracked, int inliers) {
+                                     const std::vector<Box>& players, bool tracked, int inliers,
+                                     bool use_lines) {
   PitchTrackState state;
   state.tracked = tracked;
   state.flow_inliers = inliers;
+  if (!use_lines) {
+    state.homography = h;
+    state.alignment = last_alignment_;
+    state.valid = tracked && state.alignment && *state.alignment >= options_.min_valid_alignment;
+    current_ = h;
+    last_ = h;
+    return state;
+  }
   const cv::Mat dist = LineDistanceMap(DetectPitchLinePixels(bgr, players, options_.lines));
   Homography best = h;
   state.alignment = AlignmentScore(dist, pitch_, h, players, options_.alignment_band_px,
@@ -312,6 +329,7 @@ PitchTrackState PitchTracker::Finish(const cv::Mat& bgr, const Homography& h,
     }
   }
   state.homography = best;
+  last_alignment_ = state.alignment;
   state.valid = tracked && state.alignment && *state.alignment >= options_.min_valid_alignment;
   current_ = best;
   last_ = best;
@@ -330,25 +348,28 @@ Result<PitchTrackState> PitchTracker::Anchor(const cv::Mat& bgr, const Homograph
   return Finish(bgr, homography, players, /*tracked=*/true, 0);
 }
 
-Result<PitchTrackState> PitchTracker::Track(const cv::Mat& bgr, const std::vector<Box>& players) {
+Result<PitchTrackState> PitchTracker::Track(const cv::Mat& bgr, const std::vector<Box>& players,
+                                            bool use_lines) {
   if (bgr.empty() || bgr.type() != CV_8UC3) {
     return InvalidArgument("pitch tracker: empty or non-BGR frame");
   }
   if (!current_ || previous_gray_.empty()) return PitchTrackState{};
   if (bgr.size() != frame_size_) {
-    return InvalidArgument("pitch tracker: frame size changed from " + std::to_string(frame_size_.width) +
-                           "x" + std::to_string(frame_size_.height) + " to " +
-                           std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
+    return InvalidArgument("pitch tracker: frame size changed from " +
+                           std::to_string(frame_size_.width) + "x" +
+                           std::to_string(frame_size_.height) + " to " + std::to_string(bgr.cols) +
+                           "x" + std::to_string(bgr.rows));
   }
   const cv::Mat gray = WorkingGray(bgr, scale_);
   cv::Mat mask(previous_gray_.size(), CV_8U, cv::Scalar(255));
   for (const Box& b : players) {
     const double m = options_.box_margin_px;
-    cv::rectangle(mask,
-                  cv::Point(static_cast<int>((b.x_px - m) * scale_), static_cast<int>((b.y_px - m) * scale_)),
-                  cv::Point(static_cast<int>((b.Right() + m) * scale_),
-                            static_cast<int>((b.Bottom() + m) * scale_)),
-                  cv::Scalar(0), cv::FILLED);
+    cv::rectangle(
+        mask,
+        cv::Point(static_cast<int>((b.x_px - m) * scale_), static_cast<int>((b.y_px - m) * scale_)),
+        cv::Point(static_cast<int>((b.Right() + m) * scale_),
+                  static_cast<int>((b.Bottom() + m) * scale_)),
+        cv::Scalar(0), cv::FILLED);
   }
   std::vector<cv::Point2f> prev_pts;
   cv::goodFeaturesToTrack(previous_gray_, prev_pts, options_.max_features, options_.feature_quality,
@@ -381,6 +402,7 @@ Result<PitchTrackState> PitchTracker::Track(const cv::Mat& bgr, const std::vecto
   if (motion.empty() || inliers < options_.min_inliers) {
     // Motion lost (blur, a flash, the pitch covered): keep the last
     // homography, flagged untracked, so line re-anchoring can still recover.
+    // Lines are always looked at then.
     PitchTrackState state = Finish(bgr, *current_, players, /*tracked=*/false, inliers);
     return state;
   }
@@ -390,7 +412,7 @@ Result<PitchTrackState> PitchTracker::Track(const cv::Mat& bgr, const std::vecto
   const cv::Matx33d full = s_inv * cv::Matx33d(motion) * s;
   auto moved = Homography::FromImageFromPitch(full * current_->image_from_pitch);
   if (!moved) return Finish(bgr, *current_, players, /*tracked=*/false, inliers);
-  return Finish(bgr, *moved, players, /*tracked=*/true, inliers);
+  return Finish(bgr, *moved, players, /*tracked=*/true, inliers, use_lines);
 }
 
 }  // namespace touchline

@@ -14,10 +14,9 @@
 // marking samples that land within a few pixels of a detected line pixel.
 #pragma once
 
+#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "touchline/geometry/homography.h"
 #include "touchline/geometry/pitch_model.h"
@@ -116,17 +115,18 @@ cv::Mat LineDistanceMap(const cv::Mat& line_mask);
 // comment); returns the refined homography, or nullopt when too few samples
 // fall within the gates or nothing improved.
 std::optional<Homography> RefineHomographyToLines(const cv::Mat& line_distance_px,
-                                                  const PitchModel& pitch, const Homography& initial,
+                                                  const PitchModel& pitch,
+                                                  const Homography& initial,
                                                   const std::vector<Box>& exclude,
                                                   const PitchTrackerOptions& options = {});
 
 struct PitchTrackState {
   std::optional<Homography> homography;  // Full-frame image_from_pitch for this frame.
-  bool tracked = false;       // Frame-to-frame motion was estimated (or this is the anchor frame).
-  bool refined = false;       // Line re-anchoring changed the homography.
-  int flow_inliers = 0;       // RANSAC inliers of the frame-to-frame fit.
+  bool tracked = false;  // Frame-to-frame motion was estimated (or this is the anchor frame).
+  bool refined = false;  // Line re-anchoring changed the homography.
+  int flow_inliers = 0;  // RANSAC inliers of the frame-to-frame fit.
   std::optional<double> alignment;  // Quality figure, 0..1 (see AlignmentScore).
-  bool valid = false;         // homography && tracked && alignment >= min_valid_alignment.
+  bool valid = false;               // homography && tracked && alignment >= min_valid_alignment.
 };
 
 // State: the previous frame and its homography.
@@ -141,7 +141,11 @@ class PitchTracker {
   // Propagates the calibration to the next frame. Without an anchor (never
   // set, or after Reset) it returns a state without homography. Errors for
   // an empty frame or a frame whose size differs from the anchor's.
-  Result<PitchTrackState> Track(const cv::Mat& bgr, const std::vector<Box>& players = {});
+  // `use_lines` false: follow the camera by optical flow only, without
+  // detecting the pitch lines (no re-anchoring, and the alignment score is
+  // the last one measured): the cheap step between line re-anchorings.
+  Result<PitchTrackState> Track(const cv::Mat& bgr, const std::vector<Box>& players = {},
+                                bool use_lines = true);
   // Forgets the calibration (after a camera cut).
   void Reset();
   bool HasCalibration() const { return current_.has_value(); }
@@ -151,7 +155,7 @@ class PitchTracker {
 
  private:
   PitchTrackState Finish(const cv::Mat& bgr, const Homography& h, const std::vector<Box>& players,
-                         bool tracked, int inliers);
+                         bool tracked, int inliers, bool use_lines = true);
 
   PitchModel pitch_;
   PitchTrackerOptions options_;
@@ -160,6 +164,7 @@ class PitchTracker {
   cv::Size frame_size_;
   std::optional<Homography> current_;
   std::optional<Homography> last_;
+  std::optional<double> last_alignment_;  // Of the last frame whose lines were measured.
 };
 
 }  // namespace touchline

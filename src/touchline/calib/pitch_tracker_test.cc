@@ -34,7 +34,8 @@ double MeanPx(const Homography& a, const Homography& b) {
   for (const auto& m : *markings) {
     for (const auto& p : m.points_m) {
       const auto qa = ProjectToImage(a, p), qb = ProjectToImage(b, p);
-      if (!qa || !qb || qa->x < 0 || qa->y < 0 || qa->x > kSize.width || qa->y > kSize.height) continue;
+      if (!qa || !qb || qa->x < 0 || qa->y < 0 || qa->x > kSize.width || qa->y > kSize.height)
+        continue;
       sum += cv::norm(*qa - *qb);
       ++n;
     }
@@ -46,7 +47,8 @@ TEST(PitchTracker, NominalSyntheticPanAndZoom) {
   const cv::Mat texture = MakePitchTexture(DefaultPitchModel());
   const int frames = 40;
   PitchTracker tracker(DefaultPitchModel());
-  auto s = tracker.Anchor(RenderPitchView(texture, DefaultPitchModel(), CameraAt(0), kSize), CameraAt(0));
+  auto s = tracker.Anchor(RenderPitchView(texture, DefaultPitchModel(), CameraAt(0), kSize),
+                          CameraAt(0));
   ASSERT_TRUE(s) << s.error().ToString();
   EXPECT_GT(*s->alignment, 0.9);  // The true homography lands on the lines.
   for (int i = 1; i < frames; ++i) {
@@ -57,6 +59,35 @@ TEST(PitchTracker, NominalSyntheticPanAndZoom) {
     ASSERT_TRUE(s->homography);
     EXPECT_TRUE(s->valid) << "frame " << i;
     EXPECT_LT(MeanPx(*s->homography, CameraAt(t)), 1.5) << "frame " << i;
+  }
+}
+
+// Flow-only steps between line re-anchorings (analyze's
+// line_refine_interval_frames): the homography still follows the pan and
+// zoom, the alignment is the last one measured, and a step with the lines
+// measures it again.
+TEST(PitchTracker, FlowOnlyStepsFollowTheCameraBetweenLineSteps) {
+  const cv::Mat texture = MakePitchTexture(DefaultPitchModel());
+  const int frames = 20;
+  PitchTracker tracker(DefaultPitchModel());
+  auto s = tracker.Anchor(RenderPitchView(texture, DefaultPitchModel(), CameraAt(0), kSize),
+                          CameraAt(0));
+  ASSERT_TRUE(s) << s.error().ToString();
+  const double anchor_alignment = *s->alignment;
+  for (int i = 1; i < frames; ++i) {
+    const double t = 0.5 * i / (frames - 1);
+    const cv::Mat frame = RenderPitchView(texture, DefaultPitchModel(), CameraAt(t), kSize);
+    const bool lines = i % 5 == 0;
+    s = tracker.Track(frame, {}, lines);
+    ASSERT_TRUE(s) << s.error().ToString();
+    ASSERT_TRUE(s->homography);
+    EXPECT_TRUE(s->valid) << "frame " << i;
+    if (!lines) {
+      EXPECT_FALSE(s->refined);
+      if (i < 5) EXPECT_EQ(*s->alignment, anchor_alignment);
+    }
+    // Four flow steps drift a little more than a line step leaves.
+    EXPECT_LT(MeanPx(*s->homography, CameraAt(t)), lines ? 1.5 : 3.0) << "frame " << i;
   }
 }
 
@@ -80,7 +111,8 @@ TEST(PitchTracker, RefinementRemovesAnInitialError) {
 
 TEST(PitchTracker, ResetAndInvalidInput) {
   PitchTracker tracker(DefaultPitchModel());
-  const cv::Mat frame = RenderPitchView(MakePitchTexture(DefaultPitchModel()), DefaultPitchModel(), CameraAt(0), kSize);
+  const cv::Mat frame = RenderPitchView(MakePitchTexture(DefaultPitchModel()), DefaultPitchModel(),
+                                        CameraAt(0), kSize);
   auto s = tracker.Track(frame);  // No anchor yet.
   ASSERT_TRUE(s);
   EXPECT_FALSE(s->homography);
@@ -138,7 +170,8 @@ TEST(PitchTracker, NominalRealClipAgainstSecondLabel) {
     for (int k = 0; k < 32; ++k) {
       if (v[7 + 3 * k] <= 0) continue;
       pts.push_back({{v[5 + 3 * k] * size.width, v[6 + 3 * k] * size.height},
-                     FindDataset32Keypoint(DefaultPitchModel(), k)->position_m, ""});
+                     FindDataset32Keypoint(DefaultPitchModel(), k)->position_m,
+                     ""});
     }
     return pts;
   };
@@ -155,7 +188,8 @@ TEST(PitchTracker, NominalRealClipAgainstSecondLabel) {
   }
   double sum = 0;
   const auto check = read(check_label);
-  for (const auto& c : check) sum += cv::norm(*ProjectToImage(*s.homography, c.pitch_m) - c.image_px);
+  for (const auto& c : check)
+    sum += cv::norm(*ProjectToImage(*s.homography, c.pitch_m) - c.image_px);
   // Measured 2.6 px (bench/RESULTS.md); labels themselves fit to ~1 px.
   EXPECT_LT(sum / check.size(), 4.0);
 }
