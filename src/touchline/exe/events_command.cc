@@ -8,11 +8,11 @@
 
 #include "touchline/events/event.h"
 #include "touchline/events/kick_classifier.h"
+#include "touchline/events/metrica_events.h"
 #include "touchline/events/rule_engine.h"
 #include "touchline/events/synthetic_match.h"
 #include "touchline/exe/command.h"
 #include "touchline/io/event_tracking.h"
-#include "touchline/io/metrica_events.h"
 #include "touchline/metrics/event_eval.h"
 #include "touchline/track/tracking_table.h"
 #include "touchline/util/file.h"
@@ -228,16 +228,16 @@ int RunEvalEvents(const std::vector<std::string>& args) {
   options.tolerance_s = tolerance_s;
   const bool metrica = gt_format == "metrica-json";
   if (metrica) {
-    auto ref = io::ReadMetricaEventsJsonFile(gt);
+    auto ref = events::ReadMetricaEventsJsonFile(gt);
     if (!ref) return ReportError(ref.error());
     for (const auto& e : *ref) {
       if (in_window(e.start_s)) g.push_back({e.type, e.start_s});
     }
     for (const auto& e : *predicted) {
-      auto type = io::MetricaTypeOf(e);
+      auto type = events::MetricaTypeOf(e);
       if (type && in_window(e.start_s)) p.push_back({*type, e.start_s});
     }
-    options.types = io::MetricaScoredTypes();
+    options.types = events::MetricaScoredTypes();
   } else {
     auto ref = events::ReadEventsJson(gt);
     if (!ref) return ReportError(ref.error());

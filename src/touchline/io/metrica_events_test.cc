@@ -3,7 +3,7 @@
 // input, the vocabulary mapping, and the done-when check of issue 14: the
 // rule engine on the Game 3 tracking excerpt against the human events
 // (--tolerance-s 1): pass F1 >= 0.85, carry F1 >= 0.70.
-#include "touchline/io/metrica_events.h"
+#include "touchline/events/metrica_events.h"
 
 #include <gtest/gtest.h>
 
@@ -13,9 +13,16 @@
 #include "touchline/io/event_tracking.h"
 #include "touchline/metrics/event_eval.h"
 #include "touchline/testing/test_data.h"
+#include "touchline/util/file.h"
 
 namespace touchline::io {
 namespace {
+
+using events::MetricaEvent;
+using events::MetricaScoredTypes;
+using events::MetricaTypeOf;
+using events::ParseMetricaEventsJson;
+using events::ReadMetricaEventsJsonFile;
 
 std::vector<MetricaEvent> Game3() {
   auto path = testing::RequireData("metrica-events/data/Sample_Game_3/Sample_Game_3_events.json");
@@ -50,7 +57,7 @@ TEST(MetricaEventsJson, Game3) {
 
 TEST(MetricaEventsJson, InvalidInput) {
   auto check = [](std::string_view text, std::string_view needle) {
-    auto r = ParseMetricaEventsJsonFile(text, "ev.json");
+    auto r = ParseMetricaEventsJson(text, "ev.json");
     ASSERT_FALSE(r) << text;
     EXPECT_NE(r.error().message.find(needle), std::string::npos) << r.error().message;
   };
@@ -67,6 +74,51 @@ TEST(MetricaEventsJson, InvalidInput) {
   check(
       R"({"data": [{"type": {"name": "PASS"}, "subtypes": [3], "start": {"time": 1}, "end": {"time": 1}}]})",
       "subtypes");
+}
+
+// The CSV of Sample Game 1 through the same event type: frames, times,
+// subtypes and coordinates as in the file's first rows (SOURCES.md: 1,745
+// events).
+TEST(MetricaEventsCsv, Game1) {
+  auto path =
+      testing::RequireData("metrica-events/data/Sample_Game_1/Sample_Game_1_RawEventsData.csv");
+  auto text = ReadFileToString(path);
+  ASSERT_TRUE(text) << text.error().ToString();
+  auto ev = events::ParseMetricaEventsCsv(*text, path.string());
+  ASSERT_TRUE(ev) << ev.error().ToString();
+  ASSERT_EQ(ev->size(), 1745u);
+  const MetricaEvent& kickoff = (*ev)[0];
+  EXPECT_EQ(kickoff.type, "SET PIECE");
+  EXPECT_EQ(kickoff.subtype, "KICK OFF");
+  EXPECT_EQ(kickoff.team, "Away");
+  EXPECT_EQ(kickoff.start_frame, 1);
+  EXPECT_FALSE(kickoff.start_x);  // NaN in the file.
+  const MetricaEvent& pass = (*ev)[1];
+  EXPECT_EQ(pass.type, "PASS");
+  EXPECT_EQ(pass.end_frame, 3);
+  EXPECT_DOUBLE_EQ(pass.end_s, 0.12);
+  EXPECT_EQ(pass.to, "Player21");
+  ASSERT_TRUE(pass.end_y);
+  EXPECT_DOUBLE_EQ(*pass.end_y, 0.43);
+  EXPECT_NE(pass.where.find(":3"), std::string::npos) << pass.where;  // Line 3 of the file.
+}
+
+TEST(MetricaEventsCsv, InvalidInput) {
+  const std::string header =
+      "Team,Type,Subtype,Period,Start Frame,Start Time [s],End Frame,End Time [s],From,To,Start X,"
+      "Start Y,End X,End Y\n";
+  auto check = [](std::string_view text, std::string_view needle) {
+    auto r = events::ParseMetricaEventsCsv(text, "ev.csv");
+    ASSERT_FALSE(r) << text;
+    EXPECT_NE(r.error().message.find(needle), std::string::npos) << r.error().message;
+  };
+  check("Team,Type\nHome,PASS\n", "Subtype");
+  check(header + "Home,,,1,1,0.04,3,0.12,P1,P2,0.1,0.2,0.3,0.4\n",
+        "ev.csv:2: column 'Type': empty");
+  check(header + "Home,PASS,,1,1,0.04,3,0.12,P1,P2,0.1,west,0.3,0.4\n",
+        "column 'Start Y': not a number: 'west'");
+  check(header + "Home,PASS,,one,1,0.04,3,0.12,P1,P2,0.1,0.2,0.3,0.4\n", "Period");
+  check(header + "Home,PASS,,1,x,0.04,3,0.12,P1,P2,0.1,0.2,0.3,0.4\n", "Start Frame");
 }
 
 TEST(MetricaVocabulary, Mapping) {

@@ -10,9 +10,10 @@
 #include <set>
 #include <sstream>
 
+#include "touchline/events/metrica_events.h"
+#include "touchline/tagging/event_tags.h"
 #include "touchline/util/csv.h"
 #include "touchline/util/file.h"
-#include "touchline/tagging/event_tags.h"
 #include "touchline/util/json.h"
 #include "touchline/util/strings.h"
 
@@ -312,25 +313,13 @@ bool Contains(std::string_view haystack, std::string_view needle) {
   return haystack.find(needle) != std::string_view::npos;
 }
 
-// One Metrica event in provider terms.
-struct MetricaEvent {
-  std::string where;  // file:line or file: data[i]
-  std::string index;
-  std::string team;
-  std::string type;     // upper case as in the file: "PASS"
-  std::string subtype;  // "CROSS", "TACKLE-WON", "" (JSON lists joined with '-')
-  int period = 0;
-  double start_s = 0;
-  double end_s = 0;
-  std::string from, to;
-  std::optional<double> start_x, start_y, end_x, end_y;  // 0..1
-};
+using events::MetricaEvent;
 
 Result<ImportedTag> MapMetricaEvent(const MetricaEvent& e, const MetricaEvent* previous,
                                     const MetricaImportOptions& o) {
   ImportedTag it;
   Tag& t = it.tag;
-  t.external_id = e.index;
+  t.external_id = std::to_string(e.index);
   t.start_ms = MsFromSeconds(e.start_s);
   // Metrica writes end 0 for instant events (set pieces, cards).
   t.end_ms = std::max(t.start_ms, MsFromSeconds(e.end_s));
@@ -396,12 +385,6 @@ Result<ImportedTag> MapMetricaEvent(const MetricaEvent& e, const MetricaEvent* p
   return it;
 }
 
-std::optional<double> OptionalCoordinate(std::string_view field) {
-  auto v = ParseDouble(field);
-  if (!v || !std::isfinite(*v)) return std::nullopt;
-  return v;
-}
-
 Result<std::vector<ImportedTag>> MapAll(const std::vector<MetricaEvent>& events,
                                         const MetricaImportOptions& o) {
   std::vector<ImportedTag> out;
@@ -419,43 +402,7 @@ Result<std::vector<ImportedTag>> ParseMetricaEventsCsv(std::string_view text,
                                                        std::string_view source,
                                                        const MetricaImportOptions& options) {
   TL_RETURN_IF_ERROR(options.Validate());
-  TL_ASSIGN_OR_RETURN(CsvTable table, ParseCsv(text, {}, std::string(source)));
-  std::vector<size_t> c;
-  for (const char* name : {"Team", "Type", "Subtype", "Period", "Start Time [s]", "End Time [s]",
-                           "From", "To", "Start X", "Start Y", "End X", "End Y"}) {
-    TL_ASSIGN_OR_RETURN(size_t col, table.RequireColumn(name));
-    c.push_back(col);
-  }
-  std::vector<MetricaEvent> events;
-  events.reserve(table.rows.size());
-  int n = 0;
-  for (const auto& row : table.rows) {
-    MetricaEvent e;
-    e.where = table.Where(row);
-    e.index = std::to_string(++n);
-    e.team = std::string(Trim(row.fields[c[0]]));
-    e.type = std::string(Trim(row.fields[c[1]]));
-    if (e.type.empty()) return ParseError(e.where + ": column 'Type': empty");
-    e.subtype = std::string(Trim(row.fields[c[2]]));
-    TL_ASSIGN_OR_RETURN(long long period, table.GetInt(row, c[3]));
-    e.period = static_cast<int>(period);
-    TL_ASSIGN_OR_RETURN(e.start_s, table.GetDouble(row, c[4]));
-    TL_ASSIGN_OR_RETURN(e.end_s, table.GetDouble(row, c[5]));
-    if (!std::isfinite(e.start_s))
-      return ParseError(e.where + ": column 'Start Time [s]': not a finite time");
-    e.from = std::string(Trim(row.fields[c[6]]));
-    e.to = std::string(Trim(row.fields[c[7]]));
-    for (int k = 0; k < 4; ++k) {
-      std::string_view f = Trim(row.fields[c[8 + k]]);
-      auto v = OptionalCoordinate(f);
-      if (!v && !f.empty() && ToLower(f) != "nan") {
-        return ParseError(
-            fmt::format("{}: column '{}': not a number: '{}'", e.where, table.header[c[8 + k]], f));
-      }
-      (k == 0 ? e.start_x : k == 1 ? e.start_y : k == 2 ? e.end_x : e.end_y) = v;
-    }
-    events.push_back(std::move(e));
-  }
+  TL_ASSIGN_OR_RETURN(auto events, events::ParseMetricaEventsCsv(text, source));
   return MapAll(events, options);
 }
 
@@ -463,74 +410,7 @@ Result<std::vector<ImportedTag>> ParseMetricaEventsJson(std::string_view text,
                                                         std::string_view source,
                                                         const MetricaImportOptions& options) {
   TL_RETURN_IF_ERROR(options.Validate());
-  TL_ASSIGN_OR_RETURN(Json j, ParseJson(text, source));
-  std::string src(source);
-  TL_ASSIGN_OR_RETURN(const Json* data, JsonField(j, "data", src));
-  if (!data->is_array()) return ParseError(src + ": field 'data': expected an array of events");
-  auto name_of = [](const Json& obj, const char* key) -> std::string {
-    auto it = obj.find(key);
-    if (it == obj.end() || !it->is_object()) return "";
-    auto n = it->find("name");
-    return n != it->end() && n->is_string() ? n->get<std::string>() : "";
-  };
-  std::vector<MetricaEvent> events;
-  events.reserve(data->size());
-  for (size_t i = 0; i < data->size(); ++i) {
-    const Json& ev = (*data)[i];
-    MetricaEvent e;
-    e.where = fmt::format("{}: data[{}]", src, i);
-    if (!ev.is_object()) return ParseError(e.where + ": expected an object");
-    if (auto idx = ev.find("index"); idx != ev.end() && idx->is_number_integer()) {
-      e.index = std::to_string(idx->get<long long>());
-    } else {
-      e.index = std::to_string(i + 1);
-    }
-    e.team = name_of(ev, "team");
-    e.type = name_of(ev, "type");
-    if (e.type.empty()) return ParseError(e.where + ": field 'type.name': missing");
-    if (auto sub = ev.find("subtypes"); sub != ev.end() && !sub->is_null()) {
-      std::vector<std::string> parts;
-      auto add = [&](const Json& s) -> Status {
-        if (!s.is_object() || !s.contains("name") || !s["name"].is_string()) {
-          return ParseError(e.where + ": field 'subtypes': expected {\"name\": ...} objects");
-        }
-        parts.push_back(s["name"].get<std::string>());
-        return OkStatus();
-      };
-      if (sub->is_array()) {
-        for (const auto& s : *sub) TL_RETURN_IF_ERROR(add(s));
-      } else {
-        TL_RETURN_IF_ERROR(add(*sub));
-      }
-      e.subtype = Join(parts, "-");
-    }
-    if (auto p = ev.find("period"); p != ev.end() && p->is_number_integer())
-      e.period = p->get<int>();
-    for (const char* key : {"start", "end"}) {
-      auto it = ev.find(key);
-      if (it == ev.end() || !it->is_object())
-        return ParseError(e.where + ": field '" + key + "': missing object");
-      std::string w = e.where + "." + key;
-      TL_ASSIGN_OR_RETURN(double time, JsonNumber(*it, "time", w));
-      auto coord = [&](const char* c) -> std::optional<double> {
-        auto v = it->find(c);
-        if (v == it->end() || !v->is_number()) return std::nullopt;
-        return v->get<double>();
-      };
-      if (std::string_view(key) == "start") {
-        e.start_s = time;
-        e.start_x = coord("x");
-        e.start_y = coord("y");
-      } else {
-        e.end_s = time;
-        e.end_x = coord("x");
-        e.end_y = coord("y");
-      }
-    }
-    e.from = name_of(ev, "from");
-    e.to = name_of(ev, "to");
-    events.push_back(std::move(e));
-  }
+  TL_ASSIGN_OR_RETURN(auto events, events::ParseMetricaEventsJson(text, source));
   return MapAll(events, options);
 }
 

@@ -1,15 +1,18 @@
-#include "touchline/io/metrica_events.h"
+#include "touchline/events/metrica_events.h"
 
 #include <fmt/format.h>
 
+#include <cmath>
+
+#include "touchline/util/csv.h"
 #include "touchline/util/file.h"
 #include "touchline/util/json.h"
 #include "touchline/util/strings.h"
 
-namespace touchline::io {
+namespace touchline::events {
 
-Result<std::vector<MetricaEvent>> ParseMetricaEventsJsonFile(std::string_view text,
-                                                             std::string_view source) {
+Result<std::vector<MetricaEvent>> ParseMetricaEventsJson(std::string_view text,
+                                                         std::string_view source) {
   const std::string src(source);
   TL_ASSIGN_OR_RETURN(Json j, ParseJson(text, source));
   if (!j.is_object()) return ParseError(src + ": expected an object with a 'data' array");
@@ -28,6 +31,7 @@ Result<std::vector<MetricaEvent>> ParseMetricaEventsJsonFile(std::string_view te
     const std::string where = fmt::format("{}: data[{}]", src, i);
     if (!ev.is_object()) return ParseError(where + ": expected an object");
     MetricaEvent e;
+    e.where = where;
     e.index = static_cast<int>(i + 1);
     if (auto idx = ev.find("index"); idx != ev.end() && idx->is_number_integer())
       e.index = idx->get<int>();
@@ -83,7 +87,70 @@ Result<std::vector<MetricaEvent>> ParseMetricaEventsJsonFile(std::string_view te
 
 Result<std::vector<MetricaEvent>> ReadMetricaEventsJsonFile(const std::filesystem::path& path) {
   TL_ASSIGN_OR_RETURN(std::string text, ReadFileToString(path));
-  return ParseMetricaEventsJsonFile(text, path.string());
+  return ParseMetricaEventsJson(text, path.string());
+}
+
+namespace {
+
+// A coordinate cell: a number, or absent when empty or NaN.
+Result<std::optional<double>> Coordinate(std::string_view cell, std::string_view where,
+                                         std::string_view column) {
+  const std::string_view f = Trim(cell);
+  if (f.empty() || ToLower(f) == "nan") return std::optional<double>{};
+  const auto v = ParseDouble(f);
+  if (!v || !std::isfinite(*v)) {
+    return ParseError(fmt::format("{}: column '{}': not a number: '{}'", where, column, f));
+  }
+  return v;
+}
+
+}  // namespace
+
+Result<std::vector<MetricaEvent>> ParseMetricaEventsCsv(std::string_view text,
+                                                        std::string_view source) {
+  TL_ASSIGN_OR_RETURN(CsvTable table, ParseCsv(text, {}, std::string(source)));
+  std::vector<size_t> c;
+  for (const char* name : {"Team", "Type", "Subtype", "Period", "Start Time [s]", "End Time [s]",
+                           "From", "To", "Start X", "Start Y", "End X", "End Y"}) {
+    TL_ASSIGN_OR_RETURN(size_t col, table.RequireColumn(name));
+    c.push_back(col);
+  }
+  const auto start_frame = table.Column("Start Frame");
+  const auto end_frame = table.Column("End Frame");
+  std::vector<MetricaEvent> events;
+  events.reserve(table.rows.size());
+  int n = 0;
+  for (const auto& row : table.rows) {
+    MetricaEvent e;
+    e.where = table.Where(row);
+    e.index = ++n;
+    e.team = std::string(Trim(row.fields[c[0]]));
+    e.type = std::string(Trim(row.fields[c[1]]));
+    if (e.type.empty()) return ParseError(e.where + ": column 'Type': empty");
+    e.subtype = std::string(Trim(row.fields[c[2]]));
+    TL_ASSIGN_OR_RETURN(long long period, table.GetInt(row, c[3]));
+    e.period = static_cast<int>(period);
+    TL_ASSIGN_OR_RETURN(e.start_s, table.GetDouble(row, c[4]));
+    TL_ASSIGN_OR_RETURN(e.end_s, table.GetDouble(row, c[5]));
+    if (!std::isfinite(e.start_s)) {
+      return ParseError(e.where + ": column 'Start Time [s]': not a finite time");
+    }
+    if (start_frame) {
+      TL_ASSIGN_OR_RETURN(e.start_frame, table.GetInt(row, *start_frame));
+    }
+    if (end_frame) {
+      TL_ASSIGN_OR_RETURN(e.end_frame, table.GetInt(row, *end_frame));
+    }
+    e.from = std::string(Trim(row.fields[c[6]]));
+    e.to = std::string(Trim(row.fields[c[7]]));
+    std::optional<double>* coords[] = {&e.start_x, &e.start_y, &e.end_x, &e.end_y};
+    for (int k = 0; k < 4; ++k) {
+      TL_ASSIGN_OR_RETURN(*coords[k],
+                          Coordinate(row.fields[c[8 + k]], e.where, table.header[c[8 + k]]));
+    }
+    events.push_back(std::move(e));
+  }
+  return events;
 }
 
 const std::vector<std::string>& MetricaScoredTypes() {
@@ -92,11 +159,10 @@ const std::vector<std::string>& MetricaScoredTypes() {
   return kTypes;
 }
 
-std::optional<std::string> MetricaTypeOf(const events::Event& event) {
-  using events::EventType;
+std::optional<std::string> MetricaTypeOf(const Event& event) {
   switch (event.type) {
     case EventType::kPass:
-      return event.outcome == events::Outcome::kFailure ? "BALL LOST" : "PASS";
+      return event.outcome == Outcome::kFailure ? "BALL LOST" : "PASS";
     case EventType::kCarry:
       return "CARRY";
     case EventType::kRecovery:
@@ -122,4 +188,4 @@ std::optional<std::string> MetricaTypeOf(const events::Event& event) {
   return std::nullopt;
 }
 
-}  // namespace touchline::io
+}  // namespace touchline::events
