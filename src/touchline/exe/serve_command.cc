@@ -25,7 +25,7 @@ int RunServe(const std::vector<std::string>& args) {
       "[--token T] [--schema FILE]",
       "Serves the web UI (tagging, agreement, overlays, queries) and its JSON API over a tag "
       "store. Prints the URL with the access token to stderr; stops on Ctrl-C/SIGTERM.");
-  parser.AddString("db", &db, "tag store database (SQLite; created when missing)", true);
+  parser.AddString("db", &db, "tag store: SQLite file (created when missing) or postgresql:// URI", true);
   parser.AddString("media", &media, "folder of match videos and analyze outputs that may be served");
   parser.AddString("web", &web, "front-end folder (default: web/ of the source tree)");
   parser.AddString("schema", &schema, "tagging schema JSON (doc/formats.md); default: the built-in one");

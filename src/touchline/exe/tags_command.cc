@@ -26,7 +26,7 @@ int RunTagsInit(const std::vector<std::string>& args) {
   std::string db;
   FlagParser parser("touchline tags init --db DB",
                     "Creates a tag database (or migrates an existing one to the latest schema).");
-  parser.AddString("db", &db, "SQLite database file", true);
+  parser.AddString("db", &db, "tag store: SQLite file or postgresql:// URI", true);
   int exit_code = kExitOk;
   if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
   auto version = InitTagDatabase(db);
@@ -104,7 +104,7 @@ int RunTagsAdd(const std::vector<std::string>& args) {
   FlagParser parser(
       "touchline tags add --db DB --match M --analyst A --code C --start-s S [flags]",
       "Adds one tag (creates the match and analyst when missing) and prints it as JSON.");
-  parser.AddString("db", &db, "tag database", true);
+  parser.AddString("db", &db, "tag store: SQLite file or postgresql:// URI", true);
   parser.AddString("match", &c.match, "match name", true);
   parser.AddString("analyst", &c.analyst, "analyst name", true);
   parser.AddString("code", &c.code, "hierarchical code, e.g. attacking.pass.through_ball", true);
@@ -139,7 +139,7 @@ int RunTagsList(const std::vector<std::string>& args) {
       "touchline tags list --db DB [--match M] [--analyst A] [--code-prefix P] [--from-s S] "
       "[--to-s S] [--json]",
       "Lists tags (tag CSV on stdout, or a JSON array with --json), ordered by start time.");
-  parser.AddString("db", &db, "tag database", true);
+  parser.AddString("db", &db, "tag store: SQLite file or postgresql:// URI", true);
   parser.AddString("match", &c.match, "only this match");
   parser.AddString("analyst", &c.analyst, "only this analyst");
   parser.AddString("code-prefix", &c.code_prefix, "only codes under this prefix (whole segments)");
@@ -174,7 +174,7 @@ int RunTagsImport(const std::vector<std::string>& args) {
       "csv|xml|metrica-csv|metrica-json|touchline-events --file "
       "FILE [--analyst A]",
       "Imports a tag file in one transaction: either every tag is stored or none.");
-  parser.AddString("db", &db, "tag database", true);
+  parser.AddString("db", &db, "tag store: SQLite file or postgresql:// URI", true);
   parser.AddString("match", &c.match, "match name (created when missing)", true);
   parser.AddString("file", &file, "file to import", true);
   parser.AddString(
@@ -217,7 +217,7 @@ int RunTagsExport(const std::vector<std::string>& args) {
   std::string db, format = "csv", out;
   FlagParser parser("touchline tags export --db DB --match M [--format csv|xml] [--out FILE]",
                     "Exports a match's tags as tag CSV or Sportscode XML (stdout unless --out).");
-  parser.AddString("db", &db, "tag database", true);
+  parser.AddString("db", &db, "tag store: SQLite file or postgresql:// URI", true);
   parser.AddString("match", &c.match, "match name", true);
   parser.AddString("format", &format, "csv or xml [csv]");
   parser.AddString("out", &out, "output file (written atomically)");
@@ -246,7 +246,7 @@ int RunTagsRoster(const std::vector<std::string>& args) {
   FlagParser parser(
       "touchline tags roster --db DB --match M --file roster.csv",
       "Replaces a match's roster (player label -> track id, team, position) from a CSV file.");
-  parser.AddString("db", &db, "tag database", true);
+  parser.AddString("db", &db, "tag store: SQLite file or postgresql:// URI", true);
   parser.AddString("match", &c.match, "match name (created when missing)", true);
   parser.AddString("file", &file, "roster CSV (doc/formats.md)", true);
   int exit_code = kExitOk;
@@ -271,7 +271,7 @@ int RunTagsAgreement(const std::vector<std::string>& args) {
       "then reports kappa and Krippendorff's alpha per hierarchy level and per code, the worst "
       "codes, "
       "and the start-time spread sigma_t.");
-  parser.AddString("db", &db, "tag database", true);
+  parser.AddString("db", &db, "tag store: SQLite file or postgresql:// URI", true);
   parser.AddString("match", &c.match, "match name", true);
   parser.AddString("raters", &raters, "comma-separated analyst names (2: Cohen, 3+: Fleiss)", true);
   parser.AddDouble("tolerance-s", &c.options.tolerance_s,
@@ -307,7 +307,7 @@ int RunTagsMergeTracking(const std::vector<std::string>& args) {
       "[--direction nearest|backward|forward]",
       "Attaches to each tag the tracking frame pandas.merge_asof would pick and stores the context "
       "there: positions, and per team defensive line, width, depth and centroid.");
-  parser.AddString("db", &db, "tag database", true);
+  parser.AddString("db", &db, "tag store: SQLite file or postgresql:// URI", true);
   parser.AddString("match", &c.match, "match name", true);
   parser.AddString("tracking", &tracking, "tracks.csv (doc/formats.md)", true);
   parser.AddDouble("tolerance-ms", &c.options.tolerance_ms,
@@ -352,7 +352,7 @@ int RunTagsQuery(const std::vector<std::string>& args) {
       "touchline tags query --db DB --where EXPR [--match M] [--clips DIR [--video V]] [--json]",
       "Finds tags matching a filter expression (doc/query.md) and optionally cuts a clip of each "
       "with its lead/lag (FFmpeg, stream copy unless --reencode).");
-  parser.AddString("db", &db, "tag database", true);
+  parser.AddString("db", &db, "tag store: SQLite file or postgresql:// URI", true);
   parser.AddString("where", &c.where,
                    "filter expression, e.g. \"code ^= attacking.pass and player.role = CM\"", true);
   parser.AddString("match", &c.match, "only this match");
@@ -414,7 +414,7 @@ int RunTagsMatch(const std::vector<std::string>& args) {
                     "Registers a match with its video and teams (add), lists the matches (list), "
                     "or points a match at another video (set-video). The video path is what "
                     "`touchline serve --media DIR` finds below DIR.");
-  parser.AddString("db", &db, "tag database (add creates it when missing)", true);
+  parser.AddString("db", &db, "tag store: SQLite file or postgresql:// URI (add creates it when missing)", true);
   parser.AddString("id", &c.id, "match name (set-video: name or numeric id)");
   parser.AddString("video", &video, "video path, relative to serve's --media folder");
   parser.AddOptionalDouble("fps", &fps, "frame-rate hint for the UI's frame stepping");
@@ -473,6 +473,26 @@ int RunTagsMatch(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+int RunTagsMigrate(const std::vector<std::string>& args) {
+  std::string from, to;
+  FlagParser parser("touchline tags migrate --from DB --to DB",
+                    "Copies a whole tag store (matches, analysts, sessions, tags with their ids "
+                    "and revisions, the edit history, rosters, schemas, merged context) into an "
+                    "empty store, SQLite or PostgreSQL either way, then checks the copy row for "
+                    "row. Prints the counts as JSON.");
+  parser.AddString("from", &from, "source tag store: SQLite file or postgresql:// URI", true);
+  parser.AddString("to", &to,
+                   "target tag store, empty or new (a new SQLite file, or an empty PostgreSQL "
+                   "database)",
+                   true);
+  int exit_code = kExitOk;
+  if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
+  auto result = RunMigrate(from, to);
+  if (!result) return ReportError(result.error());
+  std::cout << result->dump() << "\n";
+  return kExitOk;
+}
+
 TL_REGISTER_SUBCOMMAND("tags", "init", "create or migrate a tag database", RunTagsInit);
 TL_REGISTER_SUBCOMMAND("tags", "schema", "print the built-in schema or validate one",
                        RunTagsSchema);
@@ -486,6 +506,8 @@ TL_REGISTER_SUBCOMMAND("tags", "agreement", "inter-analyst agreement of a match"
 TL_REGISTER_SUBCOMMAND("tags", "merge-tracking", "attach tracking context to tags",
                        RunTagsMergeTracking);
 TL_REGISTER_SUBCOMMAND("tags", "query", "filter tags and cut clips", RunTagsQuery);
+TL_REGISTER_SUBCOMMAND("tags", "migrate", "copy a tag store between SQLite and PostgreSQL",
+                       RunTagsMigrate);
 TL_REGISTER_SUBCOMMAND("tags", "match", "add, list or re-point matches (video, fps, teams)",
                        RunTagsMatch);
 

@@ -542,4 +542,36 @@ Json AgreementJson(const StatsAgreementCommand& c, const AgreementResult& r) {
   return out;
 }
 
+Result<Json> RunMigrate(const std::string& from, const std::string& to) {
+  if (from.empty()) return InvalidArgument("--from: the source tag store is required");
+  if (to.empty()) return InvalidArgument("--to: the target tag store is required");
+  if (from == to) return InvalidArgument("--from and --to name the same tag store");
+  TL_ASSIGN_OR_RETURN(auto source, OpenExistingStore(from));
+  TagStoreOptions o;
+  o.path = to;
+  TL_ASSIGN_OR_RETURN(auto target, TagStore::Create(o));
+  TL_ASSIGN_OR_RETURN(TagStoreDump dump, source->Dump());
+  TL_RETURN_IF_ERROR(target->Restore(dump));
+  // Read the copy back: it must equal the source row for row.
+  TL_ASSIGN_OR_RETURN(TagStoreDump copy, target->Dump());
+  const Json a = ToJson(dump), b = ToJson(copy);
+  for (const auto& [table, rows] : a.items()) {
+    if (b[table] != rows) {
+      return InternalError(fmt::format(
+          "tags migrate: table '{}' of {} differs from {} after the copy ({} vs {} rows)", table,
+          to, from, rows.size(), b[table].size()));
+    }
+  }
+  TL_ASSIGN_OR_RETURN(revision_t revision, target->CurrentRevision());
+  Json out = {{"from", from},
+              {"to", to},
+              {"from_backend", std::string(ToString(BackendFor(from)))},
+              {"to_backend", std::string(ToString(BackendFor(to)))},
+              {"revision", revision}};
+  for (const auto& [table, rows] : a.items()) out[table] = rows.size();
+  LogInfo("tags migrate: {} -> {}: {} matches, {} tags, {} history rows", from, to,
+          dump.matches.size(), dump.tags.size(), dump.edits.size());
+  return out;
+}
+
 }  // namespace touchline::tagging

@@ -172,4 +172,13 @@ Result<AgreementResult> RunStatsAgreement(const StatsAgreementCommand& c);
 // {"method", "value", "se", "ci95", "observed", "expected", "n", ...}.
 Json AgreementJson(const StatsAgreementCommand& c, const AgreementResult& r);
 
+// tags migrate: copies every row of the store `from` into the empty (or not
+// yet existing) store `to`, either backend to either backend, keeping ids,
+// timestamps, revisions and the whole edit history; then reads `to` back
+// and checks it equals `from` row for row. `to` must be empty
+// (kFailedPrecondition, nothing written). Returns the counts per table:
+// {"from", "to", "matches", "analysts", "sessions", "tags", "edits",
+// "roster", "schemas", "contexts", "revision"}.
+Result<Json> RunMigrate(const std::string& from, const std::string& to);
+
 }  // namespace touchline::tagging

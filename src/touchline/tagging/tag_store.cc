@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "touchline/tagging/internal/postgres_tag_store.h"
 #include "touchline/tagging/internal/sqlite_tag_store.h"
 
 namespace touchline::tagging {
@@ -69,17 +70,35 @@ std::string_view ToString(TagStoreBackend backend) {
   switch (backend) {
     case TagStoreBackend::kSqlite:
       return "sqlite";
+    case TagStoreBackend::kPostgres:
+      return "postgresql";
   }
   return "sqlite";
 }
 
 std::optional<TagStoreBackend> TagStoreBackendFromString(std::string_view name) {
   if (name == "sqlite") return TagStoreBackend::kSqlite;
+  if (name == "postgresql" || name == "postgres") return TagStoreBackend::kPostgres;
   return std::nullopt;
 }
 
+bool IsPostgresUri(std::string_view db) {
+  return db.starts_with("postgresql://") || db.starts_with("postgres://");
+}
+
+TagStoreBackend BackendFor(std::string_view db) {
+  return IsPostgresUri(db) ? TagStoreBackend::kPostgres : TagStoreBackend::kSqlite;
+}
+
 Status TagStoreOptions::Validate() const {
-  if (path.empty()) return InvalidArgument("TagStoreOptions.path: empty (give the database file)");
+  if (path.empty())
+    return InvalidArgument(
+        "TagStoreOptions.path: empty (give the database file or a postgresql:// URI)");
+  if (backend == TagStoreBackend::kPostgres && !IsPostgresUri(path.string())) {
+    return InvalidArgument(fmt::format(
+        "TagStoreOptions.path: the PostgreSQL backend needs a postgresql:// URI, got '{}'",
+        path.string()));
+  }
   if (busy_timeout_ms < 0) {
     return InvalidArgument(
         fmt::format("TagStoreOptions.busy_timeout_ms: must be >= 0, got {}", busy_timeout_ms));
@@ -89,9 +108,15 @@ Status TagStoreOptions::Validate() const {
 
 Result<std::unique_ptr<TagStore>> TagStore::Create(const TagStoreOptions& options) {
   TL_RETURN_IF_ERROR(options.Validate());
-  switch (options.backend) {
+  const TagStoreBackend backend =
+      IsPostgresUri(options.path.string()) ? TagStoreBackend::kPostgres : options.backend;
+  switch (backend) {
     case TagStoreBackend::kSqlite: {
       TL_ASSIGN_OR_RETURN(auto store, internal::SqliteTagStore::Open(options));
+      return std::unique_ptr<TagStore>(std::move(store));
+    }
+    case TagStoreBackend::kPostgres: {
+      TL_ASSIGN_OR_RETURN(auto store, internal::PostgresTagStore::Open(options));
       return std::unique_ptr<TagStore>(std::move(store));
     }
   }
@@ -337,6 +362,28 @@ Result<TagContext> TagContextFromJson(const Json& j, std::string_view where_view
     }
   }
   return c;
+}
+
+Json ToJson(const TagStoreDump& d) {
+  auto list = [](const auto& rows) {
+    Json out = Json::array();
+    for (const auto& r : rows) out.push_back(ToJson(r));
+    return out;
+  };
+  Json schemas = Json::array();
+  for (const auto& s : d.schemas)
+    schemas.push_back({{"match_id", s.match_id}, {"schema_json", s.schema_json}, {"set_at", s.set_at}});
+  Json contexts = Json::array();
+  for (const auto& c : d.contexts) {
+    contexts.push_back({{"tag_id", c.tag_id},
+                        {"frame", c.frame},
+                        {"tracking_time_ms", c.tracking_time_ms},
+                        {"context_json", c.context_json}});
+  }
+  return Json{{"matches", list(d.matches)}, {"analysts", list(d.analysts)},
+              {"sessions", list(d.sessions)}, {"tags", list(d.tags)},
+              {"edits", list(d.edits)},       {"roster", list(d.roster)},
+              {"schemas", schemas},           {"contexts", contexts}};
 }
 
 }  // namespace touchline::tagging

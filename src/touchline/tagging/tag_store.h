@@ -1,11 +1,13 @@
 // The tag store: matches (videos), analysts, tagging sessions, tags and their
 // append-only edit history, the per-match roster and the tracking context
-// merged onto tags. TagStore is an interface so that a club server database
-// can follow the SQLite implementation (doc/database.md describes the SQLite
-// schema, migrations, pragmas and the crash/concurrency guarantees).
+// merged onto tags. TagStore is an interface with two implementations: SQLite
+// (a file, the embedded default) and PostgreSQL (a club server database,
+// chosen by a postgresql:// URI); doc/database.md describes both schemas,
+// their migrations and the crash/concurrency guarantees.
 //
 // Every write is one transaction; several processes may write the same
-// database at once (SQLite WAL + busy timeout). Each change to a tag gets a
+// database at once (SQLite WAL + busy timeout; PostgreSQL serialises writers
+// with an advisory lock). Each change to a tag gets a
 // new store-wide revision number, so a UI can poll "what changed since the
 // revision I last saw" cheaply (ChangesSince).
 #pragma once
@@ -188,22 +190,57 @@ struct TagContext {
   std::vector<TeamShape> teams;                  // One per team present.
 };
 
-enum class TagStoreBackend { kSqlite };
+enum class TagStoreBackend { kSqlite, kPostgres };
 std::string_view ToString(TagStoreBackend backend);
 std::optional<TagStoreBackend> TagStoreBackendFromString(std::string_view name);
 
+// True for a PostgreSQL connection URI (postgresql://... or postgres://...):
+// every --db takes either such a URI or an SQLite file path.
+bool IsPostgresUri(std::string_view db);
+// The backend a --db value names (kPostgres for a URI, else kSqlite).
+TagStoreBackend BackendFor(std::string_view db);
+
 struct TagStoreOptions {
+  // Ignored when `path` is a PostgreSQL URI (that always means kPostgres).
   TagStoreBackend backend = TagStoreBackend::kSqlite;
   // SQLite: database file path (":memory:" for a private in-memory store).
+  // PostgreSQL: a libpq connection URI, postgresql://user[:pw]@host[:port]/db
+  // (or ?host=/socket/dir); the database must exist (createdb).
   std::filesystem::path path;
-  // Create the database when missing; otherwise a missing file is kNotFound.
+  // Create the database (SQLite) or the tables (PostgreSQL) when missing;
+  // otherwise a missing file or an uninitialised database is kNotFound.
   bool create_if_missing = true;
   // How long a writer waits for another process's write transaction before
   // failing with "database is locked", ms. Tag writes are short, so 10 s is
-  // generous even when two analysts import at once.
+  // generous even when two analysts import at once. PostgreSQL: the same
+  // wait for the writer lock (lock_timeout).
   int busy_timeout_ms = 10000;
 
   Status Validate() const;
+};
+
+// Everything a store holds, with ids, timestamps and revisions as stored
+// (`touchline tags migrate` copies a store through this).
+struct TagStoreDump {
+  struct SchemaRow {
+    match_id_t match_id = kInvalidMatchId;
+    std::string schema_json;
+    std::string set_at;
+  };
+  struct ContextRow {
+    tag_id_t tag_id = kInvalidTagId;
+    frame_index_t frame = kInvalidFrameIndex;
+    double tracking_time_ms = 0;
+    std::string context_json;
+  };
+  std::vector<Match> matches;         // By id.
+  std::vector<Analyst> analysts;      // By id.
+  std::vector<Session> sessions;      // By id.
+  std::vector<Tag> tags;              // By id.
+  std::vector<TagEdit> edits;         // By revision.
+  std::vector<RosterEntry> roster;    // By match, player.
+  std::vector<SchemaRow> schemas;     // By match.
+  std::vector<ContextRow> contexts;   // By tag.
 };
 
 // A tag store. Methods return errors as values (SQLite errors are converted
@@ -286,6 +323,14 @@ class TagStore {
   virtual Status PutContexts(const std::vector<TagContext>& contexts) = 0;
   // nullopt when the tag has no merged context.
   virtual Result<std::optional<TagContext>> GetContext(tag_id_t tag_id) = 0;
+
+  // Every row of the store, read from one consistent snapshot.
+  virtual Result<TagStoreDump> Dump() = 0;
+  // Writes a dump into this store, keeping ids, timestamps and revisions,
+  // in one transaction. The store must hold no matches, analysts or tag
+  // history (kFailedPrecondition otherwise; nothing is written). New tags
+  // made later never reuse an id of the dump, deleted tags included.
+  virtual Status Restore(const TagStoreDump& dump) = 0;
 };
 
 // JSON forms of the value types (the edit history stores ToJson(tag); the
@@ -298,6 +343,8 @@ Json ToJson(const Tag& tag);
 Json ToJson(const TagEdit& edit);
 Json ToJson(const RosterEntry& entry);
 Json ToJson(const TagContext& context);
+// Every table of a dump as {"matches": [...], "analysts": [...], ...}.
+Json ToJson(const TagStoreDump& dump);
 // Reads a tag from JSON (as ToJson writes it; id, timestamps and revision
 // may be missing). Errors name `where` and the field.
 Result<Tag> TagFromJson(const Json& json, std::string_view where);

@@ -1,7 +1,10 @@
 #include "touchline/tagging/internal/sqlite_tag_store.h"
 
+#include "touchline/tagging/internal/tag_rows.h"
+
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 
@@ -112,23 +115,6 @@ ALTER TABLE matches ADD COLUMN away_team TEXT NOT NULL DEFAULT '';
   return kMigrations;
 }
 
-std::string NowIso8601() {
-  auto now = std::chrono::system_clock::now();
-  auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count();
-  std::time_t secs = static_cast<std::time_t>(ms / 1000);
-  std::tm tm{};
-  gmtime_r(&secs, &tm);
-  return fmt::format("{:04d}-{:02d}-{:02d}T{:02d}:{:02d}:{:02d}.{:03d}Z", tm.tm_year + 1900,
-                     tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
-                     static_cast<int>(ms % 1000));
-}
-
-std::string QualifiersJson(const Tag& tag) {
-  Json j = Json::object();
-  for (const auto& [k, v] : tag.qualifiers) j[k] = v;
-  return j.dump();
-}
-
 constexpr const char* kTagColumns =
     "id, match_id, analyst_id, session_id, start_ms, end_ms, code, qualifiers, players, team, x_m, "
     "y_m, "
@@ -144,13 +130,7 @@ Result<Tag> ReadTagRow(const Statement& st, const std::string& db_path) {
   t.end_ms = st.ColumnDouble(5);
   t.code = st.ColumnText(6);
   std::string where = fmt::format("{}: tag {}", db_path, t.id);
-  TL_ASSIGN_OR_RETURN(Json q, ParseJson(st.ColumnText(7), where + " qualifiers"));
-  if (!q.is_object()) return ParseError(where + ": column 'qualifiers' is not a JSON object");
-  for (const auto& [k, v] : q.items())
-    t.qualifiers[k] = v.is_string() ? v.get<std::string>() : v.dump();
-  TL_ASSIGN_OR_RETURN(Json p, ParseJson(st.ColumnText(8), where + " players"));
-  if (!p.is_array()) return ParseError(where + ": column 'players' is not a JSON array");
-  for (const auto& v : p) t.players.push_back(v.is_string() ? v.get<std::string>() : v.dump());
+  TL_RETURN_IF_ERROR(ParseTagJsonColumns(st.ColumnText(7), st.ColumnText(8), where, &t));
   t.team = st.ColumnText(9);
   t.x_m = st.ColumnOptionalDouble(10);
   t.y_m = st.ColumnOptionalDouble(11);
@@ -184,7 +164,7 @@ Status BindTagFields(Statement& st, const Tag& tag) {
   TL_RETURN_IF_ERROR(st.BindDouble(5, tag.end_ms));
   TL_RETURN_IF_ERROR(st.BindText(6, tag.code));
   TL_RETURN_IF_ERROR(st.BindText(7, QualifiersJson(tag)));
-  TL_RETURN_IF_ERROR(st.BindText(8, Json(tag.players).dump()));
+  TL_RETURN_IF_ERROR(st.BindText(8, PlayersJson(tag)));
   TL_RETURN_IF_ERROR(st.BindText(9, tag.team));
   TL_RETURN_IF_ERROR(st.BindOptionalDouble(10, tag.x_m));
   TL_RETURN_IF_ERROR(st.BindOptionalDouble(11, tag.y_m));
@@ -816,6 +796,180 @@ Result<std::optional<TagContext>> SqliteTagStore::GetContext(tag_id_t tag_id) {
   TL_ASSIGN_OR_RETURN(Json j, ParseJson(st.ColumnText(0), where));
   TL_ASSIGN_OR_RETURN(TagContext c, TagContextFromJson(j, where));
   return std::optional<TagContext>(std::move(c));
+}
+
+
+Result<TagStoreDump> SqliteTagStore::Dump() {
+  TL_ASSIGN_OR_RETURN(auto tx, ReadTransaction::Begin(&db_));
+  TagStoreDump d;
+  TL_ASSIGN_OR_RETURN(d.matches, ListMatches());
+  TL_ASSIGN_OR_RETURN(d.analysts, ListAnalysts());
+  for (const Match& m : d.matches) {
+    TL_ASSIGN_OR_RETURN(auto sessions, ListSessions(m.id));
+    d.sessions.insert(d.sessions.end(), sessions.begin(), sessions.end());
+    TL_ASSIGN_OR_RETURN(auto roster, ListRoster(m.id));
+    d.roster.insert(d.roster.end(), roster.begin(), roster.end());
+  }
+  std::sort(d.sessions.begin(), d.sessions.end(),
+            [](const Session& a, const Session& b) { return a.id < b.id; });
+  TL_ASSIGN_OR_RETURN(d.tags, QueryTags("", {}));
+  std::sort(d.tags.begin(), d.tags.end(), [](const Tag& a, const Tag& b) { return a.id < b.id; });
+  {
+    TL_ASSIGN_OR_RETURN(Statement st,
+                        db_.Prepare("SELECT DISTINCT tag_id FROM tag_edits ORDER BY tag_id"));
+    std::vector<tag_id_t> ids;
+    while (true) {
+      TL_ASSIGN_OR_RETURN(bool row, st.Step());
+      if (!row) break;
+      ids.push_back(st.ColumnInt(0));
+    }
+    for (tag_id_t id : ids) {
+      TL_ASSIGN_OR_RETURN(auto edits, TagHistory(id));
+      d.edits.insert(d.edits.end(), edits.begin(), edits.end());
+    }
+    std::sort(d.edits.begin(), d.edits.end(),
+              [](const TagEdit& a, const TagEdit& b) { return a.revision < b.revision; });
+  }
+  {
+    TL_ASSIGN_OR_RETURN(Statement st, db_.Prepare("SELECT match_id, schema_json, set_at FROM "
+                                                  "match_schemas ORDER BY match_id"));
+    while (true) {
+      TL_ASSIGN_OR_RETURN(bool row, st.Step());
+      if (!row) break;
+      d.schemas.push_back({st.ColumnInt(0), st.ColumnText(1), st.ColumnText(2)});
+    }
+  }
+  {
+    TL_ASSIGN_OR_RETURN(Statement st, db_.Prepare("SELECT tag_id, frame, tracking_time_ms, "
+                                                  "context_json FROM tag_context ORDER BY tag_id"));
+    while (true) {
+      TL_ASSIGN_OR_RETURN(bool row, st.Step());
+      if (!row) break;
+      d.contexts.push_back({st.ColumnInt(0), st.ColumnInt(1), st.ColumnDouble(2), st.ColumnText(3)});
+    }
+  }
+  return d;
+}
+
+Status SqliteTagStore::Restore(const TagStoreDump& d) {
+  TL_ASSIGN_OR_RETURN(auto tx, WriteTransaction::Begin(&db_));
+  TL_ASSIGN_OR_RETURN(std::int64_t existing,
+                      db_.QueryInt("SELECT (SELECT count(*) FROM matches) + (SELECT count(*) FROM "
+                                   "analysts) + (SELECT count(*) FROM tag_edits)"));
+  if (existing != 0) {
+    return FailedPrecondition(fmt::format(
+        "{}: the target tag store is not empty (it has matches, analysts or tag history); "
+        "migrate copies into an empty store only",
+        db_.path()));
+  }
+  auto fail = [](const Error& e, std::string what) {
+    return std::unexpected(e.WithContext("restoring " + what));
+  };
+  TL_ASSIGN_OR_RETURN(Statement m, db_.Prepare("INSERT INTO matches(id, name, video_path, fps_hint, "
+                                               "created_at, home_team, away_team) "
+                                               "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)"));
+  for (const Match& x : d.matches) {
+    TL_RETURN_IF_ERROR(m.Reset());
+    TL_RETURN_IF_ERROR(m.BindInt(1, x.id));
+    TL_RETURN_IF_ERROR(m.BindText(2, x.name));
+    TL_RETURN_IF_ERROR(m.BindText(3, x.video_path));
+    TL_RETURN_IF_ERROR(m.BindOptionalDouble(4, x.fps_hint));
+    TL_RETURN_IF_ERROR(m.BindText(5, x.created_at));
+    TL_RETURN_IF_ERROR(m.BindText(6, x.home_team));
+    TL_RETURN_IF_ERROR(m.BindText(7, x.away_team));
+    if (auto r = m.Run(); !r) return fail(r.error(), fmt::format("match {}", x.id));
+  }
+  TL_ASSIGN_OR_RETURN(Statement a,
+                      db_.Prepare("INSERT INTO analysts(id, name, created_at) VALUES(?1, ?2, ?3)"));
+  for (const Analyst& x : d.analysts) {
+    TL_RETURN_IF_ERROR(a.Reset());
+    TL_RETURN_IF_ERROR(a.BindInt(1, x.id));
+    TL_RETURN_IF_ERROR(a.BindText(2, x.name));
+    TL_RETURN_IF_ERROR(a.BindText(3, x.created_at));
+    if (auto r = a.Run(); !r) return fail(r.error(), fmt::format("analyst {}", x.id));
+  }
+  TL_ASSIGN_OR_RETURN(Statement s,
+                      db_.Prepare("INSERT INTO sessions(id, match_id, analyst_id, label, started_at, "
+                                  "ended_at) VALUES(?1, ?2, ?3, ?4, ?5, ?6)"));
+  for (const Session& x : d.sessions) {
+    TL_RETURN_IF_ERROR(s.Reset());
+    TL_RETURN_IF_ERROR(s.BindInt(1, x.id));
+    TL_RETURN_IF_ERROR(s.BindInt(2, x.match_id));
+    TL_RETURN_IF_ERROR(s.BindInt(3, x.analyst_id));
+    TL_RETURN_IF_ERROR(s.BindText(4, x.label));
+    TL_RETURN_IF_ERROR(s.BindText(5, x.started_at));
+    TL_RETURN_IF_ERROR(x.ended_at ? s.BindText(6, *x.ended_at) : s.BindNull(6));
+    if (auto r = s.Run(); !r) return fail(r.error(), fmt::format("session {}", x.id));
+  }
+  TL_ASSIGN_OR_RETURN(
+      Statement t,
+      db_.Prepare("INSERT INTO tags(match_id, analyst_id, session_id, start_ms, end_ms, code, "
+                  "qualifiers, players, team, x_m, y_m, notes, created_at, updated_at, revision, "
+                  "external_id, window_start_ms, window_end_ms, id) VALUES(?1, ?2, ?3, ?4, ?5, "
+                  "?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19)"));
+  tag_id_t max_tag_id = 0;
+  for (const Tag& x : d.tags) {
+    TL_RETURN_IF_ERROR(t.Reset());
+    TL_RETURN_IF_ERROR(BindTagFields(t, x));
+    TL_RETURN_IF_ERROR(t.BindText(13, x.created_at));
+    TL_RETURN_IF_ERROR(t.BindText(14, x.updated_at));
+    TL_RETURN_IF_ERROR(t.BindInt(15, x.revision));
+    TL_RETURN_IF_ERROR(t.BindInt(19, x.id));
+    if (auto r = t.Run(); !r) return fail(r.error(), fmt::format("tag {}", x.id));
+    max_tag_id = std::max(max_tag_id, x.id);
+  }
+  for (const TagEdit& x : d.edits) {
+    auto r = AppendEdit(db_, x.revision, x.tag_id, x.match_id, x.kind, x.editor_id, x.at,
+                        x.before_json, x.after_json);
+    if (!r) return fail(r.error(), fmt::format("history revision {}", x.revision));
+    max_tag_id = std::max(max_tag_id, x.tag_id);
+  }
+  // AUTOINCREMENT remembers the largest id ever used; a tag that exists only
+  // in the history (deleted) must not have its id handed out again.
+  TL_ASSIGN_OR_RETURN(Statement seq,
+                      db_.Prepare("UPDATE sqlite_sequence SET seq = max(seq, ?1) WHERE name = 'tags'"));
+  TL_RETURN_IF_ERROR(seq.BindInt(1, max_tag_id));
+  TL_RETURN_IF_ERROR(seq.Run());
+  if (db_.Changes() == 0 && max_tag_id > 0) {
+    TL_ASSIGN_OR_RETURN(Statement ins,
+                        db_.Prepare("INSERT INTO sqlite_sequence(name, seq) VALUES('tags', ?1)"));
+    TL_RETURN_IF_ERROR(ins.BindInt(1, max_tag_id));
+    TL_RETURN_IF_ERROR(ins.Run());
+  }
+  TL_ASSIGN_OR_RETURN(Statement ro,
+                      db_.Prepare("INSERT INTO roster(match_id, player, name, team, role, "
+                                  "shirt_number, track_id) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)"));
+  for (const RosterEntry& e : d.roster) {
+    TL_RETURN_IF_ERROR(ro.Reset());
+    TL_RETURN_IF_ERROR(ro.BindInt(1, e.match_id));
+    TL_RETURN_IF_ERROR(ro.BindText(2, e.player));
+    TL_RETURN_IF_ERROR(ro.BindText(3, e.name));
+    TL_RETURN_IF_ERROR(ro.BindText(4, e.team));
+    TL_RETURN_IF_ERROR(ro.BindText(5, e.role));
+    TL_RETURN_IF_ERROR(e.shirt_number ? ro.BindInt(6, *e.shirt_number) : ro.BindNull(6));
+    TL_RETURN_IF_ERROR(ro.BindIdOrNull(7, e.track_id, kInvalidTrackId));
+    if (auto r = ro.Run(); !r) return fail(r.error(), "roster player '" + e.player + "'");
+  }
+  TL_ASSIGN_OR_RETURN(Statement sc, db_.Prepare("INSERT INTO match_schemas(match_id, schema_json, "
+                                                "set_at) VALUES(?1, ?2, ?3)"));
+  for (const auto& x : d.schemas) {
+    TL_RETURN_IF_ERROR(sc.Reset());
+    TL_RETURN_IF_ERROR(sc.BindInt(1, x.match_id));
+    TL_RETURN_IF_ERROR(sc.BindText(2, x.schema_json));
+    TL_RETURN_IF_ERROR(sc.BindText(3, x.set_at));
+    if (auto r = sc.Run(); !r) return fail(r.error(), fmt::format("schema of match {}", x.match_id));
+  }
+  TL_ASSIGN_OR_RETURN(Statement cx, db_.Prepare("INSERT INTO tag_context(tag_id, frame, "
+                                                "tracking_time_ms, context_json) VALUES(?1, ?2, ?3, ?4)"));
+  for (const auto& x : d.contexts) {
+    TL_RETURN_IF_ERROR(cx.Reset());
+    TL_RETURN_IF_ERROR(cx.BindInt(1, x.tag_id));
+    TL_RETURN_IF_ERROR(cx.BindInt(2, x.frame));
+    TL_RETURN_IF_ERROR(cx.BindDouble(3, x.tracking_time_ms));
+    TL_RETURN_IF_ERROR(cx.BindText(4, x.context_json));
+    if (auto r = cx.Run(); !r) return fail(r.error(), fmt::format("context of tag {}", x.tag_id));
+  }
+  return tx.Commit();
 }
 
 }  // namespace touchline::tagging::internal

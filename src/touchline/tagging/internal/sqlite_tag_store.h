@@ -53,6 +53,9 @@ class SqliteTagStore final : public TagStore {
   Status PutContexts(const std::vector<TagContext>& contexts) override;
   Result<std::optional<TagContext>> GetContext(tag_id_t tag_id) override;
 
+  Result<TagStoreDump> Dump() override;
+  Status Restore(const TagStoreDump& dump) override;
+
  private:
   explicit SqliteTagStore(SqliteDb db) : db_(std::move(db)) {}
   Status Migrate();
