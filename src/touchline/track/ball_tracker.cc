@@ -129,4 +129,15 @@ std::unique_ptr<BallTracker> MakeGreedyBallTracker(const GreedyBallOptions& opti
   return std::make_unique<GreedyBallTracker>(options);
 }
 
+Status BallTrackerOptions::Validate() const {
+  return kind == BallTrackerKind::kGreedy ? greedy.Validate() : kalman.Validate();
+}
+
+Result<std::unique_ptr<BallTracker>> CreateBallTracker(const BallTrackerOptions& options,
+                                                       Detector* window_detector) {
+  TL_RETURN_IF_ERROR(options.Validate());
+  if (options.kind == BallTrackerKind::kGreedy) return MakeGreedyBallTracker(options.greedy);
+  return MakeKalmanBallTracker(options.kalman, window_detector);
+}
+
 }  // namespace touchline

@@ -6,7 +6,7 @@
 //    several hypotheses while detections are ambiguous, a full-resolution
 //    detection window around the prediction, bounded and plausible gap
 //    filling, and possession (the ball held at a player's feet while unseen);
-//    see kalman_ball_tracker.h.
+//    see KalmanBallOptions below.
 #pragma once
 
 #include <memory>
@@ -75,5 +75,97 @@ class BallTracker {
 };
 
 std::unique_ptr<BallTracker> MakeGreedyBallTracker(const GreedyBallOptions& options);
+
+// The Kalman tracker (kalman_ball_tracker.cc):
+//  - motion: constant-velocity Kalman filters (white-noise acceleration,
+//    Bar-Shalom et al. 2001, ch. 6) on the ball centre in image pixels, moved
+//    by the camera motion when given, and on the pitch position in metres when
+//    calibrated; the pitch filter gives the speed and the physical gate;
+//  - several hypotheses: while detections are ambiguous every gated
+//    detection branches a hypothesis (plus a "missed" branch and births from
+//    ungated detections); each hypothesis carries a score (detection score and
+//    fit, a penalty per miss, exponential forgetting) and the best confirmed
+//    one is the output (a single-target multiple-hypothesis tracker, Reid
+//    1979, pruned to the best max_hypotheses);
+//  - a detection window: when no frame detection fits the prediction, an
+//    optional window detector runs on a full-resolution crop centred on it
+//    (one small forward pass instead of tiling the whole frame);
+//  - gap filling: an unseen ball is predicted (visible=false) for at most
+//    max_predict_ms, its speed capped at max_speed_mps and slowed by rolling
+//    friction, and a re-detection must be reachable at that speed (no
+//    teleporting);
+//  - possession: a slow ball lost within reach of a player's feet stays at
+//    that player's feet (the nearest person detection, followed from frame to
+//    frame) for at most possession_max_ms.
+struct KalmanBallOptions {
+  // Image filter: white-noise acceleration (px/s^2, std) and measurement
+  // noise (px). A kick changes the ball's velocity within a frame, so the
+  // acceleration noise is large.
+  double image_accel_std_pxps2 = 2000.0;
+  double image_measurement_std_px = 3.0;
+  // Velocity prior of a new hypothesis (px/s, std): a typical ball speed in
+  // the image, not the largest (a wide prior lets two false detections in a
+  // row confirm a hypothesis).
+  double birth_velocity_std_pxps = 600.0;
+  // Pitch filter (when calibrated): acceleration (m/s^2) and measurement
+  // noise (m, projection of a few pixels on a wide shot).
+  double pitch_accel_std_mps2 = 40.0;
+  double pitch_measurement_std_m = 0.5;
+  // A detection fits a hypothesis when its squared Mahalanobis distance to
+  // the prediction (image, 2 dof) is below this (13.8 = 99.9 %) or it lies
+  // within min_gate_px of it.
+  double gate_chi2 = 13.8;
+  double min_gate_px = 6.0;
+  // Physical limits: shots reach 35-40 m/s (pitch gate, + 1 m of projection
+  // noise); uncalibrated, no ball moves more than max_speed_pxps.
+  double max_speed_mps = 40.0;
+  double max_speed_pxps = 3000.0;
+  // Detections below this score are ignored.
+  double min_score = 0.05;
+  // Hypotheses kept after each frame.
+  int max_hypotheses = 6;
+  // A hypothesis is output once it has this many detections.
+  int confirm_hits = 2;
+  // Hypothesis score: score_forget * score + (hit: detection score + 1 -
+  // d2 / gate_chi2; miss: -miss_penalty).
+  double score_forget = 0.9;
+  double miss_penalty = 0.4;
+  // Unseen ball: predicted (visible=false) for at most max_predict_ms after
+  // its last detection; a hypothesis is dropped after max_lost_ms. Rolling
+  // friction slows a predicted ball with this time constant.
+  double max_predict_ms = 600.0;
+  double max_lost_ms = 1200.0;
+  double friction_time_constant_s = 2.0;
+  // Possession: a ball lost at most possession_reach (x the person box
+  // height) from a person's foot point, moving at most possession_max_pxps,
+  // stays at that person's feet (at its offset from the foot point when
+  // possession began) for at most possession_max_ms.
+  double possession_reach = 0.3;
+  double possession_max_pxps = 800.0;
+  double possession_max_ms = 2000.0;
+  // Detection window (with a window detector): side of the full-resolution
+  // crop around the prediction, in pixels (the window detector's input size).
+  int window_width_px = 320;
+  int window_height_px = 320;
+  Status Validate() const;
+};
+
+// window_detector (not owned, may be null): a detector whose input size is
+// the window size, run on a full-resolution crop around the prediction when
+// no frame detection fits.
+std::unique_ptr<BallTracker> MakeKalmanBallTracker(const KalmanBallOptions& options,
+                                                   Detector* window_detector);
+
+struct BallTrackerOptions {
+  BallTrackerKind kind = BallTrackerKind::kKalman;
+  GreedyBallOptions greedy;  // Used when kind == kGreedy.
+  KalmanBallOptions kalman;  // Used when kind == kKalman.
+  Status Validate() const;
+};
+
+// Builds the tracker options.kind names; window_detector (not owned, may be
+// null) is used by the kalman tracker only. Error naming the bad option.
+Result<std::unique_ptr<BallTracker>> CreateBallTracker(const BallTrackerOptions& options,
+                                                       Detector* window_detector = nullptr);
 
 }  // namespace touchline
