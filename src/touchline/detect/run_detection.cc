@@ -57,6 +57,7 @@ Result<RunDetectionSummary> RunDetection(const RunDetectionOptions& options,
     progress.Update(summary.frames);
   }
   progress.Finish();
+  summary.decode_errors = source->Report().decode_errors;
   if (writer) TL_RETURN_IF_ERROR(writer->Close());
   summary.seconds = MonotonicSeconds() - start_s;
   return summary;

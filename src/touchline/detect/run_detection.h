@@ -31,6 +31,8 @@ struct RunDetectionSummary {
   VideoInfo source;
   DetectorTiming total;  // Summed over frames.
   double seconds = 0;    // Wall time including decoding and writing.
+  // Frames or images of the source skipped because they did not decode.
+  long long decode_errors = 0;
 };
 
 // Called once per frame after detection, in frame order; an error stops the run.

@@ -119,10 +119,14 @@ int RunDetect(const std::vector<std::string>& args) {
   LogInfo("{} frames, {} detections, {:.1f} s; per frame: pre {:.1f} ms, forward {:.1f} ms, post {:.1f} ms",
           summary->frames, summary->detections, summary->seconds, summary->total.pre_ms / n,
           summary->total.forward_ms / n, summary->total.post_ms / n);
+  if (summary->decode_errors > 0) {
+    LogWarning("{}: {} frames skipped as undecodable", options.source.uri, summary->decode_errors);
+  }
   if (json) {
     OrderedJson j;
     j["frames"] = summary->frames;
     j["detections"] = summary->detections;
+    j["decode_errors"] = summary->decode_errors;
     j["seconds"] = summary->seconds;
     j["ms_per_frame"] = {{"pre", summary->total.pre_ms / n},
                          {"forward", summary->total.forward_ms / n},

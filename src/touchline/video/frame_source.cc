@@ -284,7 +284,8 @@ class ImageListSource final : public FrameSource {
                                                    FrameSourceKind kind,
                                                    std::vector<std::filesystem::path> files) {
     auto source = std::unique_ptr<ImageListSource>(new ImageListSource(options, std::move(files)));
-    TL_ASSIGN_OR_RETURN(cv::Mat first, source->ReadImage(0));
+    source->info_.kind = kind;
+    TL_ASSIGN_OR_RETURN(cv::Mat first, source->ReadFirstImage());
     VideoInfo& info = source->info_;
     info.kind = kind;
     info.width_px = first.cols;
@@ -298,25 +299,40 @@ class ImageListSource final : public FrameSource {
 
   const VideoInfo& Info() const override { return info_; }
   const std::string& Uri() const override { return options_.uri; }
-  // Image times come from the folder rate and always increase; a bad image
-  // is an error naming it, not a skipped frame.
-  DecodeReport Report() const override { return {}; }
+  // Image times come from the folder rate and always increase. In a folder,
+  // an image that does not decode (corrupt, truncated, not an image) is
+  // skipped with a warning and counted in decode_errors, as a corrupt packet
+  // of a video is; its time stays unused, so later images keep theirs. A
+  // single image that does not decode is an error naming it.
+  DecodeReport Report() const override {
+    DecodeReport report;
+    report.decode_errors = skipped_;
+    return report;
+  }
 
   Result<std::optional<Frame>> Next() override {
-    if (next_ >= files_.size()) return std::optional<Frame>();
     Frame frame;
-    if (next_ == 0 && !first_.empty()) {
+    if (!first_.empty()) {
       frame.image = std::move(first_);
       first_.release();
     } else {
-      TL_ASSIGN_OR_RETURN(frame.image, ReadImage(next_));
+      while (true) {
+        if (next_ >= files_.size()) return Finish();
+        auto image = ReadImage(next_);
+        if (image) {
+          frame.image = std::move(*image);
+          break;
+        }
+        if (info_.kind != FrameSourceKind::kImageFolder) return std::unexpected(image.error());
+        Skip(image.error());
+      }
     }
     if (frame.image.cols != info_.width_px || frame.image.rows != info_.height_px) {
       return InvalidArgument(fmt::format("{}: image is {}x{} but the first image is {}x{}",
                                          files_[next_].string(), frame.image.cols, frame.image.rows,
                                          info_.width_px, info_.height_px));
     }
-    frame.index = static_cast<frame_index_t>(next_);
+    frame.index = decoded_++;
     frame.time_ms = info_.kind == FrameSourceKind::kImageFolder
                         ? static_cast<double>(next_) * 1000.0 / options_.folder_fps
                         : 0.0;
@@ -327,6 +343,43 @@ class ImageListSource final : public FrameSource {
  private:
   ImageListSource(const FrameSourceOptions& options, std::vector<std::filesystem::path> files)
       : options_(options), files_(std::move(files)) {}
+
+  // The first image that decodes (a folder skips undecodable ones before
+  // it); next_ is left on it. An error when none does.
+  Result<cv::Mat> ReadFirstImage() {
+    while (true) {
+      auto image = ReadImage(next_);
+      if (image || info_.kind != FrameSourceKind::kImageFolder) return image;
+      Skip(image.error());
+      if (next_ >= files_.size()) {
+        return ParseError(fmt::format("{}: none of its {} image files could be decoded (last: {})",
+                                      options_.uri, files_.size(), image.error().message));
+      }
+    }
+  }
+
+  // Skips the undecodable image at next_: a warning for the first few, the
+  // count for all.
+  void Skip(const Error& error) {
+    constexpr long long kNamedWarnings = 5;
+    if (options_.log_warnings && skipped_ < kNamedWarnings) {
+      LogWarning("{}; skipped{}", error.message,
+                 skipped_ + 1 == kNamedWarnings ? " (later undecodable images are skipped and "
+                                                  "counted without a warning)"
+                                                : "");
+    }
+    ++skipped_;
+    ++next_;
+  }
+
+  Result<std::optional<Frame>> Finish() {
+    if (skipped_ > 0 && options_.log_warnings && !finished_) {
+      LogWarning("{}: {} images decoded; {} skipped as undecodable", options_.uri, decoded_,
+                 skipped_);
+    }
+    finished_ = true;
+    return std::optional<Frame>();
+  }
 
   Result<cv::Mat> ReadImage(size_t i) const {
     const std::string name = files_[i].string();
@@ -347,7 +400,10 @@ class ImageListSource final : public FrameSource {
   std::vector<std::filesystem::path> files_;
   VideoInfo info_;
   cv::Mat first_;
-  size_t next_ = 0;
+  size_t next_ = 0;            // File to read next.
+  frame_index_t decoded_ = 0;  // Frames returned.
+  long long skipped_ = 0;      // Undecodable images skipped.
+  bool finished_ = false;
 };
 
 bool LooksLikeUrl(std::string_view uri) { return uri.find("://") != std::string_view::npos; }

@@ -178,16 +178,60 @@ TEST(FrameSource, NominalImageFolderNaturalOrderAndFolderFps) {
   }
 }
 
-TEST(FrameSource, InvalidInputCorruptImageInFolderNamesFile) {
+TEST(FrameSource, CorruptImagesInFolderAreSkippedAndCounted) {
   const fs::path dir = testing::TempDir();
-  ASSERT_TRUE(cv::imwrite((dir / "a1.png").string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar(1))));
-  std::ofstream(dir / "a2.png") << "not a png";
-  auto source = OpenUri(dir);
+  // a1 corrupt before the first good image, a3 garbage, a4 a truncated PNG
+  // (the first 40 bytes of a real one), a5 empty.
+  std::ofstream(dir / "a1.png") << "not a png";
+  for (int i : {2, 6}) {
+    ASSERT_TRUE(cv::imwrite((dir / fmt::format("a{}.png", i)).string(),
+                            cv::Mat(8, 8, CV_8UC3, cv::Scalar(i, i, i))));
+  }
+  std::ofstream(dir / "a3.jpg") << std::string(2000, '\x17');
+  {
+    std::ifstream good(dir / "a2.png", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(good)), std::istreambuf_iterator<char>());
+    std::ofstream(dir / "a4.png", std::ios::binary) << bytes.substr(0, 40);
+  }
+  std::ofstream(dir / "a5.png");
+  FrameSourceOptions options;
+  options.uri = dir.string();
+  options.folder_fps = 10.0;
+  auto source = FrameSource::Create(options);
   ASSERT_TRUE(source.has_value()) << source.error().ToString();
-  ASSERT_TRUE((*source)->Next().has_value());
-  auto second = (*source)->Next();
-  ASSERT_FALSE(second.has_value());
-  EXPECT_NE(second.error().message.find("a2.png"), std::string::npos);
+  EXPECT_EQ((*source)->Info().width_px, 8);
+  const auto frames = ReadAll(**source);
+  ASSERT_EQ(frames.size(), 2u);
+  // Frames are numbered as decoded; times keep the images' places in the
+  // folder (a2 is the second file, a6 the sixth).
+  EXPECT_EQ(frames[0].index, 0);
+  EXPECT_EQ(frames[1].index, 1);
+  EXPECT_EQ(frames[0].image.at<cv::Vec3b>(0, 0)[0], 2);
+  EXPECT_EQ(frames[1].image.at<cv::Vec3b>(0, 0)[0], 6);
+  EXPECT_NEAR(frames[0].time_ms, 100.0, 1e-9);
+  EXPECT_NEAR(frames[1].time_ms, 500.0, 1e-9);
+  EXPECT_EQ((*source)->Report().decode_errors, 4);
+}
+
+TEST(FrameSource, InvalidInputFolderWithoutADecodableImage) {
+  const fs::path dir = testing::TempDir();
+  std::ofstream(dir / "a1.png") << "not a png";
+  std::ofstream(dir / "a2.jpg") << "not a jpeg";
+  auto source = OpenUri(dir);
+  ASSERT_FALSE(source.has_value());
+  EXPECT_EQ(source.error().code, ErrorCode::kParse);
+  EXPECT_NE(source.error().message.find("none of its 2 image files could be decoded"),
+            std::string::npos)
+      << source.error().message;
+  EXPECT_NE(source.error().message.find("a2.jpg"), std::string::npos) << source.error().message;
+}
+
+TEST(FrameSource, InvalidInputCorruptSingleImageNamesFile) {
+  const fs::path file = testing::TempDir() / "broken.png";
+  std::ofstream(file) << "not a png";
+  auto source = OpenUri(file);
+  ASSERT_FALSE(source.has_value());
+  EXPECT_NE(source.error().message.find("broken.png"), std::string::npos);
 }
 
 TEST(FrameSource, NominalSingleImage) {
