@@ -15,6 +15,7 @@
 #include "touchline/detect/yolo_decode.h"
 #include "touchline/util/file.h"
 #include "touchline/util/log.h"
+#include "touchline/util/paths.h"
 #include "touchline/util/strings.h"
 
 namespace touchline {
@@ -360,11 +361,25 @@ Status DetectorOptions::Validate() const {
   return OkStatus();
 }
 
+std::string DefaultDetectorModel() {
+  return ProjectModelPath("yolox-nano-soccer/yolox_nano_soccer.onnx").string();
+}
+
+std::string CardBesideModel(const std::string& model_path) {
+  if (model_path.empty()) return {};
+  fs::path p(model_path);
+  p.replace_extension(".card.json");
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) ? p.string() : std::string();
+}
+
 Result<std::unique_ptr<Detector>> Detector::Create(const DetectorOptions& options) {
   TL_RETURN_IF_ERROR(options.Validate());
   std::optional<ModelCard> card;
-  if (!options.card_path.empty()) {
-    TL_ASSIGN_OR_RETURN(card, ReadModelCard(options.card_path));
+  const std::string card_path =
+      options.card_path.empty() ? CardBesideModel(options.model_path) : options.card_path;
+  if (!card_path.empty()) {
+    TL_ASSIGN_OR_RETURN(card, ReadModelCard(card_path));
   }
   const std::string ext = ToLower(fs::path(options.model_path).extension().string());
   if (ext == ".onnx") return OnnxDetector::Load(options, std::move(card));

@@ -28,8 +28,9 @@ struct DetectorOptions {
   std::string model_path;
   // Darknet .cfg; empty = model_path with the extension replaced by .cfg.
   std::string config_path;
-  // Model card JSON (doc/formats.md); empty = built in: COCO-80 or one-class
-  // person, chosen from the number of classes in the output.
+  // Model card JSON (doc/formats.md); empty = the card beside the model
+  // (<model without extension>.card.json) if there is one, else built in:
+  // COCO-80 or one-class person, chosen from the number of classes.
   std::string card_path;
   // Network input size; 0 = the card's, else the Darknet cfg's, else 640x640
   // (Ultralytics' default). Multiples of 32.
@@ -76,6 +77,15 @@ class Detector {
   virtual cv::Size InputSize() const = 0;
   virtual const DetectorTiming& LastTiming() const = 0;
 };
+
+// The default detector of detect, analyze and eval detection: YOLOX-nano
+// fine-tuned on football-players-detection (ball, goalkeeper, player,
+// referee; models/yolox-nano-soccer/MODEL_CARD.md), with its card beside it.
+std::string DefaultDetectorModel();
+
+// The model card beside a model: <model without extension>.card.json, or
+// empty when there is none.
+std::string CardBesideModel(const std::string& model_path);
 
 // Parses "960x544" into a size; both sides positive multiples of 32.
 Result<cv::Size> ParseInputSize(std::string_view text);

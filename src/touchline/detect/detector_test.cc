@@ -232,5 +232,51 @@ TEST(DetectorOptions, InvalidInput) {
   EXPECT_FALSE(ParseInputSize("960").has_value());
 }
 
+// The committed default model (models/yolox-nano-soccer, card found beside
+// it) on real valid-split frames: four soccer classes, players found, the
+// ball found where the COCO model at the same size finds none (valid AP@0.5
+// 0.39 vs 0.10, bench/RESULTS.md).
+TEST(Detector, CommittedSoccerModelFindsPlayersAndTheBall) {
+  const std::string model = DefaultDetectorModel();
+  ASSERT_FALSE(CardBesideModel(model).empty()) << model;
+  EXPECT_TRUE(CardBesideModel(testing::RequireModel("yolox-nano-coco/yolox_nano.onnx").string()).empty());
+  DetectorOptions options;
+  options.model_path = model;
+  options.confidence_threshold = 0.3f;
+  options.role_min_score[Role::kBall] = 0.1f;
+  auto detector = Detector::Create(options);
+  ASSERT_TRUE(detector.has_value()) << detector.error().ToString();
+  EXPECT_EQ((*detector)->Layout(), ModelLayout::kYolox);
+  EXPECT_EQ((*detector)->InputSize(), cv::Size(960, 544));  // The card's.
+  ASSERT_EQ((*detector)->Card().NumClasses(), 4);
+  EXPECT_EQ((*detector)->Card().class_names[0], "ball");
+  int balls_found = 0, frames_with_ball = 0;
+  // Three valid frames with a ball (natural order 3, 6, 7: 2e57b9_3_8,
+  // 2e57b9_5_10, 2e57b9_9_1).
+  for (int index : {3, 6, 7}) {
+    const LabelledFrame frame = LoadValidFrame(index);
+    ASSERT_FALSE(frame.image.empty());
+    auto dets = (*detector)->Detect(frame.image);
+    ASSERT_TRUE(dets.has_value()) << dets.error().ToString();
+    std::vector<Detection> people;
+    for (const auto& d : *dets) {
+      if (d.role == Role::kPlayer || d.role == Role::kGoalkeeper || d.role == Role::kReferee) people.push_back(d);
+    }
+    // Person AP@0.5 0.94 on valid; one frame varies.
+    EXPECT_GE(Recall(people, frame.persons), 0.8) << index;
+    if (frame.balls.empty()) continue;
+    ++frames_with_ball;
+    for (const auto& d : OnlyRole(*dets, Role::kBall)) {
+      const Point2 c = d.box.Center(), g = frame.balls[0].Center();
+      if (std::hypot(c.x - g.x, c.y - g.y) <= 8.0) {
+        ++balls_found;
+        break;
+      }
+    }
+  }
+  ASSERT_EQ(frames_with_ball, 3);
+  EXPECT_GE(balls_found, 2);
+}
+
 }  // namespace
 }  // namespace touchline

@@ -114,7 +114,7 @@ int RunAnalyzeCommand(const std::vector<std::string>& args) {
                  "never calibrate from the pitch lines (frames without a calibration get no pitch "
                  "coordinates)");
   parser.AddOptionalString("model", &model,
-                           "detector model (default: yolox-nano-coco from the model dir)");
+                           "detector model (default: models/yolox-nano-soccer)");
   std::optional<std::string> detections;
   parser.AddOptionalString(
       "detections", &detections,

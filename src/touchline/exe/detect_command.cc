@@ -32,8 +32,9 @@ struct DetectorFlags {
   int threads = 0;
 
   void Add(FlagParser& parser) {
-    parser.AddString("model", &model, ".onnx model, or Darknet .weights (with its .cfg beside it)",
-                     true);
+    parser.AddString("model", &model,
+                     ".onnx model, or Darknet .weights (with its .cfg beside it); default: "
+                     "models/yolox-nano-soccer (football-players-detection fine-tune)");
     parser.AddString("card", &card, "model card JSON (classes, roles, layout, preprocessing)");
     parser.AddString("size", &size, "network input WxH, multiples of 32 (default: card, cfg or 640x640)");
     parser.AddBool("tile", &tile, "also run overlapping full-resolution tiles (ball detections only)");
@@ -46,7 +47,7 @@ struct DetectorFlags {
   }
 
   Status Apply(DetectorOptions& options) const {
-    options.model_path = model;
+    options.model_path = model.empty() ? DefaultDetectorModel() : model;
     options.card_path = card;
     if (!size.empty()) {
       TL_ASSIGN_OR_RETURN(cv::Size s, ParseInputSize(size));
@@ -71,7 +72,7 @@ int RunDetect(const std::vector<std::string>& args) {
   long long max_frames = 0;
   bool json = false;
   FlagParser parser(
-      "touchline detect --model M [--card C] --input VIDEO|IMAGE|DIR --out detections.jsonl "
+      "touchline detect [--model M] [--card C] --input VIDEO|IMAGE|DIR --out detections.jsonl "
       "[--size WxH] [--tile] [--pitch-mask] [--mot det.txt]",
       "Detects players, goalkeepers, referees and the ball in every frame and writes one JSON "
       "line per frame (doc/formats.md, detections.jsonl).");
@@ -142,7 +143,7 @@ int RunEvalDetection(const std::vector<std::string>& args) {
   std::string unstretch;
   bool json = false;
   FlagParser parser(
-      "touchline eval detection --model M --dataset DIR [--split valid] [--json] [--size WxH] "
+      "touchline eval detection [--model M] --dataset DIR [--split valid] [--json] [--size WxH] "
       "[--unstretch 1920x1080] [--tile] [--pitch-mask]",
       "Runs a detector over a YOLO-format dataset split and reports COCO AP@0.5 and "
       "AP@[.5:.95] per class and mean, class-agnostic person AP, ball AP, precision/recall at "

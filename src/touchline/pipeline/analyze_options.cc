@@ -19,7 +19,7 @@ std::optional<AnalyzeMode> AnalyzeModeFromString(std::string_view name) {
 }
 
 void AnalyzeOptions::ApplyModeDefaults() {
-  if (model.empty()) model = ModelPath("yolox-nano-coco/yolox_nano.onnx").string();
+  if (model.empty()) model = DefaultDetectorModel();
   if (input_width_px == 0 || input_height_px == 0) {
     if (mode == AnalyzeMode::kRealTime) {
       input_width_px = 640;

@@ -53,8 +53,8 @@ struct AnalyzeOptions {
   bool auto_calibration = true;
   int auto_calibration_interval_frames = 12;
   LineCalibrationOptions line_calibration;
-  // Detector model; empty = ModelPath("yolox-nano-coco/yolox_nano.onnx"),
-  // the best person detector of ../shared/models on a CPU.
+  // Detector model; empty = DefaultDetectorModel() (detect/detector.h: the
+  // soccer-trained YOLOX-nano in models/, card beside it).
   std::string model;
   // Detector input size (px, multiples of 32); 0 = the mode's default:
   // post-match 960x544 (players of a wide shot stay >= 10 px tall), real-time

@@ -4,6 +4,7 @@ touchline_add_library(NAME util
 target_compile_definitions(touchline_util PRIVATE
   TOUCHLINE_DEFAULT_DATA_DIR="${TOUCHLINE_DEFAULT_SHARED_DIR}/data"
   TOUCHLINE_DEFAULT_MODEL_DIR="${TOUCHLINE_DEFAULT_SHARED_DIR}/models"
+  TOUCHLINE_PROJECT_MODEL_DIR="${CMAKE_SOURCE_DIR}/models"
   TOUCHLINE_VERSION="${PROJECT_VERSION}")
 
 touchline_add_test(NAME util

@@ -25,5 +25,8 @@ std::filesystem::path DataPath(std::string_view relative) {
 std::filesystem::path ModelPath(std::string_view relative) {
   return ModelDir() / std::filesystem::path(relative);
 }
+std::filesystem::path ProjectModelPath(std::string_view relative) {
+  return std::filesystem::path(TOUCHLINE_PROJECT_MODEL_DIR) / std::filesystem::path(relative);
+}
 
 }  // namespace touchline

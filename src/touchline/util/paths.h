@@ -13,5 +13,8 @@ std::filesystem::path ModelDir();
 // DataDir() / relative, without checking that it exists.
 std::filesystem::path DataPath(std::string_view relative);
 std::filesystem::path ModelPath(std::string_view relative);
+// Models trained for Touchline and committed with it (models/ in the source
+// tree, fixed at configure time): <source>/models / relative.
+std::filesystem::path ProjectModelPath(std::string_view relative);
 
 }  // namespace touchline
