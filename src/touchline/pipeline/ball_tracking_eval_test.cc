@@ -9,7 +9,7 @@ namespace {
 
 // The SoccerTrack sample (750 frames, the ball in every one) in two halves:
 // the floors below were chosen on frames 1-375 with seed 1 (greedy recall
-// 0.584 / precision 0.961, kalman 0.840 / 0.842) and are checked on frames
+// 0.584 / precision 0.961, kalman 0.811 / 0.813) and are checked on frames
 // 376-750 with seed 2, data and noise the defaults were not tuned on.
 BallEvalReport RunBoth(long long first, long long last, std::uint64_t seed) {
   SoccerTrackBallEvalOptions o;

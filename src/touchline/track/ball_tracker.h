@@ -130,6 +130,13 @@ struct KalmanBallOptions {
   // d2 / gate_chi2; miss: -miss_penalty).
   double score_forget = 0.9;
   double miss_penalty = 0.4;
+  // A hypothesis whose detections stay within static_radius_px for longer
+  // than static_after_ms earns static_hit_weight of a hit: broadcast frames
+  // hold fixed ball look-alikes (bench gear, markings, advertising) that are
+  // detected in every frame, while the ball in play moves.
+  double static_radius_px = 3.0;
+  double static_after_ms = 1000.0;
+  double static_hit_weight = 0.3;
   // Unseen ball: predicted (visible=false) for at most max_predict_ms after
   // its last detection; a hypothesis is dropped after max_lost_ms. Rolling
   // friction slows a predicted ball with this time constant.

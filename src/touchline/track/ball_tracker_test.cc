@@ -100,6 +100,24 @@ TEST(KalmanBallTracker, NoTeleportingAndAmbiguityKeepsTheConsistentTrack) {
   EXPECT_NEAR(r->foot_px.x, 300, 5.0);
 }
 
+TEST(KalmanBallTracker, AFixedLookAlikeLosesToTheMovingBall) {
+  auto t = Kalman();
+  // A look-alike at (500, 400) detected in every frame with a high score; the
+  // ball moving 6 px per frame, missed every third frame. Both start together.
+  int on_ball = 0, late_frames = 0;
+  for (int f = 0; f < 100; ++f) {
+    std::vector<Detection> balls = {Ball(500, 400, 0.9f)};
+    const double x = 100 + 6.0 * f;
+    if (f % 3 != 2) balls.push_back(Ball(x, 200, 0.6f));
+    auto r = Step(*t, f, balls);
+    if (f < 50 || !r) continue;  // After the look-alike has sat still for 1 s.
+    ++late_frames;
+    on_ball += std::abs(r->foot_px.x - x) < 8 && std::abs(r->foot_px.y - 200) < 8;
+  }
+  EXPECT_EQ(late_frames, 50);
+  EXPECT_GE(on_ball, 48);
+}
+
 TEST(KalmanBallTracker, BallHiddenAtAPlayersFeetFollowsThePlayer) {
   auto t = Kalman();
   // The ball rolls slowly to a player's feet (the player at x 200, foot y 260).

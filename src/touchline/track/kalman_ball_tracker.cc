@@ -115,6 +115,9 @@ struct Hypothesis {
   std::optional<Point2> last_hit_m;
   Box last_box;
   double last_det_score = 0;
+  // Where the detections have stayed (within static_radius_px) since when.
+  Point2 anchor_px;
+  time_ms_t anchor_ms = 0;
   int hit_candidate = -1;  // Candidate that updated it this frame, -1 = missed.
   // Possession: the foot point of the person holding the ball.
   std::optional<Point2> possessor_foot;
@@ -202,8 +205,13 @@ class KalmanBallTracker final : public BallTracker {
         if (!d2) continue;
         fitted[i] = true;
         Hypothesis hit = h;
-        hit.score = o_.score_forget * h.score + cands[i].score + 1.0 - *d2 / o_.gate_chi2;
         ApplyHit(hit, cands[i], static_cast<int>(i), f);
+        // A "ball" that has not moved for static_after_ms is more likely a
+        // fixed look-alike (a bench, a marking) than the ball in play.
+        const double weight =
+            f.time_ms - hit.anchor_ms > o_.static_after_ms ? o_.static_hit_weight : 1.0;
+        hit.score =
+            o_.score_forget * h.score + weight * (cands[i].score + 1.0 - *d2 / o_.gate_chi2);
         next.push_back(std::move(hit));
       }
     }
@@ -260,7 +268,19 @@ class KalmanBallTracker final : public BallTracker {
 
   void Predict(Hypothesis& h, const BallFrame& f) {
     const double dt_s = (f.time_ms - h.time_ms) / 1000.0;
-    if (f.image_from_previous) h.image.Affine(*f.image_from_previous);
+    if (f.image_from_previous) {
+      // Image positions follow the camera: the filter, the last detection
+      // (teleport gate) and the static anchor.
+      const cv::Matx23d& m = *f.image_from_previous;
+      auto move = [&](Point2 p) {
+        return Point2{m(0, 0) * p.x + m(0, 1) * p.y + m(0, 2),
+                      m(1, 0) * p.x + m(1, 1) * p.y + m(1, 2)};
+      };
+      h.image.Affine(m);
+      h.last_hit_px = move(h.last_hit_px);
+      h.anchor_px = move(h.anchor_px);
+      if (h.possessor_foot) h.possessor_foot = move(*h.possessor_foot);
+    }
     if (h.hit_candidate < 0 && dt_s > 0) {
       h.image.ScaleVelocity(std::exp(-dt_s / o_.friction_time_constant_s));
       if (h.pitch) h.pitch->ScaleVelocity(std::exp(-dt_s / o_.friction_time_constant_s));
@@ -336,6 +356,10 @@ class KalmanBallTracker final : public BallTracker {
     }
     h.possessor_foot.reset();
     h.hit_candidate = index;
+    if (h.hits == 0 || Distance(c, h.anchor_px) > o_.static_radius_px) {
+      h.anchor_px = c;
+      h.anchor_ms = f.time_ms;
+    }
     h.hits += 1;
     h.last_hit_ms = f.time_ms;
     h.last_hit_px = c;
@@ -453,6 +477,9 @@ Status KalmanBallOptions::Validate() const {
         max_predict_ms, max_lost_ms));
   }
   TL_RETURN_IF_ERROR(CheckRange("friction_time_constant_s", friction_time_constant_s, 1e-6, 1e6));
+  TL_RETURN_IF_ERROR(CheckRange("static_radius_px", static_radius_px, 0, 1e6));
+  TL_RETURN_IF_ERROR(CheckRange("static_after_ms", static_after_ms, 0, 1e9));
+  TL_RETURN_IF_ERROR(CheckRange("static_hit_weight", static_hit_weight, 0, 1));
   TL_RETURN_IF_ERROR(CheckRange("possession_reach", possession_reach, 0, 100));
   TL_RETURN_IF_ERROR(CheckRange("possession_max_pxps", possession_max_pxps, 0, 1e7));
   TL_RETURN_IF_ERROR(CheckRange("possession_max_ms", possession_max_ms, 0, 1e7));
