@@ -100,7 +100,8 @@ int RunAnalyzeCommand(const std::vector<std::string>& args) {
   FlagParser parser(
       "touchline analyze VIDEO --out DIR [--mode postmatch|realtime] [--calibration calib.json] "
       "[--no-auto-calibration] [--model M] [--detections FILE] [--config FILE] [--max-frames N] "
-      "[--size WxH] [--no-videos] [--pose] [--overwrite] [--json]",
+      "[--size WxH] [--detection-hz HZ] [--live] [--no-threads] [--no-videos] [--pose] [--overwrite] "
+      "[--json]",
       "Video in, tracking data in pitch metres out: tracks.csv, MOTChallenge results, "
       "SoccerNet game-state JSON, annotated.mp4, radar.mp4 and summary.json in DIR.");
   parser.AddPositional("VIDEO", &video, "video file, image folder or stream URL");
@@ -124,6 +125,16 @@ int RunAnalyzeCommand(const std::vector<std::string>& args) {
   parser.AddOptionalString(
       "size", &size, "detector input WxH, multiples of 32 (default 960x544, realtime 640x352)");
   parser.AddInt64("max-frames", &max_frames, "stop after N frames (default: all)");
+  std::optional<double> detection_hz;
+  parser.AddOptionalDouble("detection-hz", &detection_hz,
+                           "detector runs per video second, boxes carried by optical flow in "
+                           "between (default 10; 0 = every frame)");
+  bool live = false, no_threads = false;
+  parser.AddBool("live", &live,
+                 "realtime: read the video at its own frame rate like a live feed, dropping the "
+                 "frames that arrive while busy (summary.json dropped_frames)");
+  parser.AddBool("no-threads", &no_threads,
+                 "decode and detect on the main thread (same outputs, slower on several cores)");
   parser.AddBool("no-videos", &no_videos, "do not write annotated.mp4 and radar.mp4");
   parser.AddBool("json", &json, "print summary.json on stdout");
   bool overwrite = false;
@@ -175,6 +186,9 @@ int RunAnalyzeCommand(const std::vector<std::string>& args) {
   }
   if (max_frames >= 0) options.max_frames = max_frames;
   if (no_videos) options.write_videos = false;
+  if (detection_hz) options.detection_hz = *detection_hz;
+  if (live) options.live = true;
+  if (no_threads) options.threads = false;
   if (no_auto_calibration) options.auto_calibration = false;
   if (pose) options.pose = true;
   if (pose_model) options.pose_stage.pose.model_path = *pose_model;

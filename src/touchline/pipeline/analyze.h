@@ -1,7 +1,9 @@
 // `touchline analyze`: match video in, tracking data in pitch metres, an
 // annotated video, a radar video and a summary out. Streaming frame by frame
-// (decode with PTS -> cut detection -> detection -> calibration tracking ->
-// team identification -> tracking -> rows written as they go); the
+// through the stages of the online pass (pipeline/stage.h: decode with PTS
+// -> cut detection -> detection at detection_hz, boxes carried by optical
+// flow in between -> calibration tracking -> tracking -> team identification
+// -> ball -> rows written as they go; the policy in frame_policy.h); the
 // post-match mode adds passes over the rows written in pass one (fragment
 // linking, team relabelling from the whole track, gap interpolation,
 // smoothing) and renders the videos from the refined rows. Stages and
@@ -29,6 +31,10 @@ struct AnalyzeSummary {
   int auto_calibration_tries = 0;  // Calls to CalibrateFromLines.
   int auto_calibrations = 0;       // Of which accepted and anchored.
   long long rows = 0;           // Rows in tracks.csv.
+  double realtime_factor = 0;   // duration_s / wall_s: video seconds per wall second.
+  long long detector_runs = 0;  // Frames the detector (or detections file) ran on; the rest carried by flow.
+  long long carried_boxes = 0;  // People boxes carried by optical flow between detections.
+  long long dropped_frames = 0; // Live source: frames dropped because the pipeline was behind.
   std::map<std::string, double> stage_ms;  // Total milliseconds per stage.
   std::optional<double> latency_p50_ms;    // Real-time mode: per-frame latency.
   std::optional<double> latency_p99_ms;

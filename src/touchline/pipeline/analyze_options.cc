@@ -1,5 +1,6 @@
 #include "touchline/pipeline/analyze_options.h"
 
+#include <cmath>
 #include <fmt/format.h>
 #include <functional>
 #include <map>
@@ -29,6 +30,8 @@ void AnalyzeOptions::ApplyModeDefaults() {
       input_height_px = 544;
     }
   }
+  if (detection_hz < 0) detection_hz = 10.0;
+  if (line_refine_interval_frames == 0) line_refine_interval_frames = 5;
   detector.model_path = model;
   detector.input_width_px = input_width_px;
   detector.input_height_px = input_height_px;
@@ -72,6 +75,14 @@ Status AnalyzeOptions::Validate() const {
     return InvalidArgument("analyze: auto_calibration_interval_frames must be >= 1");
   }
   TL_RETURN_IF_ERROR(line_calibration.Validate());
+  // Negative detection_hz and line_refine_interval_frames 0 mean the mode's
+  // default (ApplyModeDefaults).
+  if (!std::isfinite(detection_hz)) return InvalidArgument("analyze: detection_hz must be a finite number >= 0");
+  if (line_refine_interval_frames < 0) return InvalidArgument("analyze: line_refine_interval_frames must be >= 1");
+  TL_RETURN_IF_ERROR(carry.Validate());
+  if (live && mode != AnalyzeMode::kRealTime) {
+    return InvalidArgument("analyze: --live (read the video at its own frame rate) needs --mode realtime");
+  }
   return OkStatus();
 }
 
@@ -234,6 +245,10 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
       {"input_width_px", Integer(&o->input_width_px)},
       {"input_height_px", Integer(&o->input_height_px)},
       {"max_frames", Integer64(&o->max_frames)},
+      {"detection_hz", Number(&o->detection_hz)},
+      {"line_refine_interval_frames", Integer(&o->line_refine_interval_frames)},
+      {"live", Boolean(&o->live)},
+      {"threads", Boolean(&o->threads)},
       {"write_videos", Boolean(&o->write_videos)},
       {"video_codec", Text(&o->video_codec)},
       {"max_player_speed_mps", Number(&o->max_player_speed_mps)},

@@ -10,6 +10,7 @@
 #include "touchline/calib/line_calibration.h"
 #include "touchline/calib/pitch_tracker.h"
 #include "touchline/detect/detector.h"
+#include "touchline/pipeline/carry_stage.h"
 #include "touchline/pipeline/pose_stage.h"
 #include "touchline/team/team_classifier.h"
 #include "touchline/team/team_voter.h"
@@ -66,6 +67,22 @@ struct AnalyzeOptions {
   // or ground-truth boxes in tests. Its frames must match the video's.
   std::string detections;
   long long max_frames = 0;   // Stop after this many frames; 0 = all.
+  // Detector runs per video second (pipeline/frame_policy.h); between them
+  // the boxes are carried by optical flow (pipeline/carry_stage.h). 0 =
+  // every frame; negative = the mode's default (10 Hz in both modes).
+  double detection_hz = -1;
+  // A tracked calibration is pulled onto the pitch lines every this many
+  // frames and follows the camera by flow alone in between; 0 = the mode's
+  // default (5).
+  int line_refine_interval_frames = 0;
+  // Read a video file at its own frame rate, as a live feed (real time):
+  // frames that arrive while the pipeline is busy are dropped and counted
+  // (summary.json "dropped_frames"). Streams are always live.
+  bool live = false;
+  // Decode and detection in threads of their own beside the other stages
+  // (pipeline/online_pass.h); the outputs are the same either way.
+  bool threads = true;
+  CarryStageOptions carry;
   bool write_videos = true;   // annotated.mp4 and radar.mp4.
   std::string video_codec = "mp4v";  // VideoWriter FourCC (always available in FFmpeg).
 

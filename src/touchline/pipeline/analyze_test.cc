@@ -5,7 +5,6 @@
 #include <cmath>
 #include <functional>
 #include <map>
-
 #include <opencv2/imgproc.hpp>
 
 #include "touchline/calib/calibration_file.h"
@@ -33,8 +32,9 @@ struct Person {
 // Six players of two teams and a referee, moving at known speeds.
 std::vector<Person> People() {
   const cv::Scalar red(40, 40, 210), blue(200, 90, 30), yellow(0, 230, 250);
-  return {{{30, 20}, {3, 0}, red, 0},    {{35, 35}, {0, 2}, red, 0},    {{45, 45}, {-2, -1}, red, 0},
-          {{55, 25}, {-3, 1}, blue, 1},  {{40, 28}, {1, 1}, blue, 1},   {{60, 40}, {4, 0}, blue, 1},
+  return {{{30, 20}, {3, 0}, red, 0},      {{35, 35}, {0, 2}, red, 0},
+          {{45, 45}, {-2, -1}, red, 0},    {{55, 25}, {-3, 1}, blue, 1},
+          {{40, 28}, {1, 1}, blue, 1},     {{60, 40}, {4, 0}, blue, 1},
           {{50, 15}, {1, 0.5}, yellow, -1}};
 }
 
@@ -65,9 +65,13 @@ Homography WriteClip(const std::filesystem::path& dir, std::function<Homography(
       const cv::Point2d foot = *ProjectToImage(h, at);
       const double height_px = 1.8 / *MetresPerPixel(h, foot);
       const Box box = Box::FromCenter(foot.x, foot.y - height_px / 2, 0.4 * height_px, height_px);
-      cv::rectangle(image, cv::Rect(cv::Point(box.x_px, box.y_px), cv::Point(box.Right(), box.y_px + 0.55 * box.h_px)),
+      cv::rectangle(image,
+                    cv::Rect(cv::Point(box.x_px, box.y_px),
+                             cv::Point(box.Right(), box.y_px + 0.55 * box.h_px)),
                     p.shirt_bgr, cv::FILLED);
-      cv::rectangle(image, cv::Rect(cv::Point(box.x_px, box.y_px + 0.55 * box.h_px), cv::Point(box.Right(), box.Bottom())),
+      cv::rectangle(image,
+                    cv::Rect(cv::Point(box.x_px, box.y_px + 0.55 * box.h_px),
+                             cv::Point(box.Right(), box.Bottom())),
                     cv::Scalar(30, 30, 30), cv::FILLED);
       fd.detections.push_back({box, 0.9f, Role::kPerson, 0});
     }
@@ -92,15 +96,20 @@ AnalyzeOptions Options(const std::filesystem::path& dir, AnalyzeMode mode) {
   o.detections = (dir / "detections.jsonl").string();
   o.team_fit_samples = 30;
   o.team_fit_min_frames = 5;
+  // The detector on every frame: these tests hold every stage to the truth
+  // frame by frame. The strided default (10 Hz, boxes carried by flow) has
+  // its own test below.
+  o.detection_hz = 0;
   return o;
 }
 
-void CheckAgainstTruth(const std::filesystem::path& out, AnalyzeMode mode) {
+void CheckAgainstTruth(const std::filesystem::path& out, AnalyzeMode mode,
+                       int min_rows_with_position = kFrames * 6) {
   const auto rows = ReadTrackingCsv(out / "tracks.csv");
   ASSERT_TRUE(rows) << rows.error().ToString();
   const auto people = People();
   // Each true person is matched to the track nearest to it on the pitch.
-  std::map<track_id_t, std::map<int, int>> votes;  // track -> person -> rows.
+  std::map<track_id_t, std::map<int, int>> votes;           // track -> person -> rows.
   std::map<track_id_t, std::pair<double, double>> span_ms;  // First and last time with a position.
   double worst_error_m = 0;
   int with_position = 0;
@@ -123,7 +132,7 @@ void CheckAgainstTruth(const std::filesystem::path& out, AnalyzeMode mode) {
     it->second.second = std::max(it->second.second, r.time_ms);
     ++votes[r.track_id][best];
   }
-  EXPECT_GT(with_position, kFrames * 6);
+  EXPECT_GT(with_position, min_rows_with_position);
   // Pitch positions come from the true calibration followed through the
   // clip: within 0.5 m everywhere (the foot point is exact).
   EXPECT_LT(worst_error_m, 0.5);
@@ -170,7 +179,8 @@ void CheckAgainstTruth(const std::filesystem::path& out, AnalyzeMode mode) {
   }
   if (mode == AnalyzeMode::kRealTime) {
     EXPECT_TRUE((*summary)["latency_ms"]["p50"].is_number());
-    EXPECT_GE((*summary)["latency_ms"]["p99"].get<double>(), (*summary)["latency_ms"]["p50"].get<double>());
+    EXPECT_GE((*summary)["latency_ms"]["p99"].get<double>(),
+              (*summary)["latency_ms"]["p50"].get<double>());
   }
   for (const auto& p : (*summary)["players"]) {
     const track_id_t id = p["track_id"];
@@ -183,11 +193,13 @@ void CheckAgainstTruth(const std::filesystem::path& out, AnalyzeMode mode) {
     // real-time ones from raw per-frame positions, whose calibration jitter
     // (a few cm a frame) inflates slow players' distances: within 30 %.
     const double tolerance = mode == AnalyzeMode::kPostMatch ? 0.1 : 0.3;
-    EXPECT_NEAR(p["distance_m"].get<double>(), speed * seconds, tolerance * speed * seconds + 0.3) << "track " << id;
+    EXPECT_NEAR(p["distance_m"].get<double>(), speed * seconds, tolerance * speed * seconds + 0.3)
+        << "track " << id;
     EXPECT_EQ(p["sprints"], 0);  // Nobody runs above 7 m/s.
   }
   EXPECT_EQ((*summary)["teams"]["referee_tracks"], 1);
-  for (const auto& file : {"mot_results.txt", "soccernet_gsr.json", "annotated.mp4", "radar.mp4", "frames.csv"}) {
+  for (const auto& file :
+       {"mot_results.txt", "soccernet_gsr.json", "annotated.mp4", "radar.mp4", "frames.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
   const auto gsr = ReadJsonFile(out / "soccernet_gsr.json");
@@ -211,6 +223,29 @@ TEST(RunAnalyze, NominalSyntheticClipRealTime) {
   ASSERT_TRUE(summary) << summary.error().ToString();
   ASSERT_TRUE(summary->latency_p50_ms);
   CheckAgainstTruth(dir / "realtime", AnalyzeMode::kRealTime);
+}
+
+// The default post-match rate: the detector on 10 frames a second, the
+// boxes carried by optical flow in between. The synthetic players are flat
+// colour boxes, which give flow only their outlines, so fewer frames keep
+// every player than with the detector on every frame (about 300 rows with a
+// position of 350 here, against 330); positions, identities, teams and
+// distances meet the same truth.
+TEST(RunAnalyze, StridedDetectionMeetsTheTruth) {
+  const auto dir = testing::TempDir();
+  WriteClip(dir);
+  AnalyzeOptions o = Options(dir, AnalyzeMode::kPostMatch);
+  o.detection_hz = 10;
+  const auto summary = RunAnalyze(o);
+  ASSERT_TRUE(summary) << summary.error().ToString();
+  EXPECT_EQ(summary->detector_runs, 20);  // 2 s at 10 Hz.
+  EXPECT_GT(summary->carried_boxes, 7 * 20);
+  const auto json = ReadJsonFile(dir / "postmatch" / "summary.json");
+  ASSERT_TRUE(json);
+  EXPECT_NEAR((*json)["detection_hz"].get<double>(), 10.0, 1e-9);
+  EXPECT_GT((*json)["realtime_factor"].get<double>(), 0.0);
+  EXPECT_EQ((*json)["dropped_frames"], 0);
+  CheckAgainstTruth(dir / "postmatch", AnalyzeMode::kPostMatch, kFrames * 11 / 2);
 }
 
 // No calibration given: the pipeline finds it from the pitch lines of the
@@ -300,7 +335,8 @@ TEST(AnalyzeConfig, InvalidInput) {
   ASSERT_TRUE(WriteFileAtomic(dir / "unknown.json", "{\"tracker\": {\"max_lost_sec\": 3}}"));
   s = LoadAnalyzeConfig((dir / "unknown.json").string(), &o);
   ASSERT_FALSE(s);
-  EXPECT_NE(s.error().message.find("unknown key 'max_lost_sec'"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("unknown key 'max_lost_sec'"), std::string::npos)
+      << s.error().message;
   EXPECT_NE(s.error().message.find("unknown.json.tracker"), std::string::npos) << s.error().message;
   ASSERT_TRUE(WriteFileAtomic(dir / "type.json", "{\"max_player_speed_mps\": \"fast\"}"));
   s = LoadAnalyzeConfig((dir / "type.json").string(), &o);
@@ -308,8 +344,9 @@ TEST(AnalyzeConfig, InvalidInput) {
   EXPECT_NE(s.error().message.find("max_player_speed_mps: expected a number"), std::string::npos);
   ASSERT_TRUE(WriteFileAtomic(dir / "mode.json", "{\"mode\": \"live\"}"));
   EXPECT_FALSE(LoadAnalyzeConfig((dir / "mode.json").string(), &o));
-  ASSERT_TRUE(WriteFileAtomic(dir / "good.json",
-                              "{\"mode\": \"realtime\", \"tracker\": {\"kind\": \"sort\"}, \"sprint_speed_mps\": 6.5}"));
+  ASSERT_TRUE(WriteFileAtomic(
+      dir / "good.json",
+      "{\"mode\": \"realtime\", \"tracker\": {\"kind\": \"sort\"}, \"sprint_speed_mps\": 6.5}"));
   ASSERT_TRUE(LoadAnalyzeConfig((dir / "good.json").string(), &o));
   EXPECT_EQ(o.mode, AnalyzeMode::kRealTime);
   EXPECT_EQ(o.tracker.kind, TrackerKind::kSort);
@@ -323,7 +360,8 @@ TEST(AnalyzeConfig, InvalidInput) {
 TEST(AnalyzeCommand, UsageAndErrors) {
   auto r = testing::RunTouchline("analyze");
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  r = testing::RunTouchline("analyze /nonexistent/clip.mp4 --out /tmp/touchline_analyze_test_out --mode live");
+  r = testing::RunTouchline(
+      "analyze /nonexistent/clip.mp4 --out /tmp/touchline_analyze_test_out --mode live");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--mode"), std::string::npos) << r.err;
   r = testing::RunTouchline("analyze /nonexistent/clip.mp4 --out /tmp/touchline_analyze_test_out");

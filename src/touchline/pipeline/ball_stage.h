@@ -1,0 +1,34 @@
+// Ball stage: the ball of each frame from a ball tracker of track/
+// (track/ball_tracker.h), fed with the frame's ball and people detections,
+// its calibration, the camera motion and the image. On frames between two
+// detector runs it gets no ball detections, so a tracker that predicts
+// carries the ball and the greedy baseline reports none.
+#pragma once
+
+#include <memory>
+
+#include "touchline/pipeline/stage.h"
+#include "touchline/track/ball_tracker.h"
+
+namespace touchline {
+
+struct BallStageOptions {
+  GreedyBallOptions greedy;  // The tracker the analyze wiring builds.
+  Status Validate() const { return greedy.Validate(); }
+};
+
+class BallStage : public Stage {
+ public:
+  explicit BallStage(std::unique_ptr<BallTracker> tracker) : tracker_(std::move(tracker)) {}
+  std::string_view Name() const override { return "ball"; }
+  // Appends the ball row (if any) to work.rows.
+  Status Process(FrameWork& work) override;
+  // Forgets the ball; ball ids keep counting.
+  void OnCut() override { tracker_->Reset(); }
+  const BallTracker& tracker() const { return *tracker_; }
+
+ private:
+  std::unique_ptr<BallTracker> tracker_;
+};
+
+}  // namespace touchline

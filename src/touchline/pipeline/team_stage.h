@@ -1,0 +1,60 @@
+// Team stage: which team each player track plays for. On detected frames
+// the torso colour of each person (team/torso_color.h) is measured; until
+// the team colours are known, the colours of people on the field of play
+// are gathered and, once there are fit_samples of them over fit_min_frames
+// frames, clustered into two teams and the others (team/team_classifier.h).
+// After that each matched row's colour is classified (a goalkeeper goes to
+// the team whose players are nearer his goal) and voted per track
+// (team/team_voter.h); every player row gets its track's current vote as
+// role and team letter.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "touchline/pipeline/stage.h"
+#include "touchline/team/team_classifier.h"
+#include "touchline/team/team_voter.h"
+#include "touchline/team/torso_color.h"
+
+namespace touchline {
+
+struct TeamStageOptions {
+  TorsoColorOptions torso;
+  TeamClusterOptions team;
+  TeamVoterOptions voter;
+  // Torso colours gathered before the team colours are fitted (about 10
+  // frames of a wide shot), and frames over which they are spread.
+  int fit_samples = 120;
+  int fit_min_frames = 8;
+  double pitch_length_m = 105.0;
+  double pitch_width_m = 68.0;
+  Status Validate() const;
+};
+
+class TeamStage : public Stage {
+ public:
+  explicit TeamStage(const TeamStageOptions& options) : options_(options), voter_(options.voter) {}
+  std::string_view Name() const override { return "team"; }
+  // Sets role and team of work.rows (the player rows of the track stage).
+  Status Process(FrameWork& work) override;
+  // Keeps everything across a cut: the kits do not change, and track ids
+  // are never reused.
+
+  // The team colours, once fitted.
+  const std::optional<TeamModel>& model() const { return model_; }
+  // True for the one frame at which the model was fitted.
+  bool fitted_now() const { return fitted_now_; }
+
+ private:
+  TeamStageOptions options_;
+  TeamVoter voter_;
+  std::optional<TeamModel> model_;
+  std::vector<LabColor> samples_;
+  int sample_frames_ = 0;
+  bool fitted_now_ = false;
+  std::array<std::optional<double>, 2> team_mean_x_;
+};
+
+}  // namespace touchline

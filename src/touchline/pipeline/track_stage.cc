@@ -1,0 +1,91 @@
+#include "touchline/pipeline/track_stage.h"
+
+#include <cmath>
+
+namespace touchline {
+
+Status TrackStageOptions::Validate() const {
+  TL_RETURN_IF_ERROR(tracker.Validate());
+  TL_RETURN_IF_ERROR(camera_motion.Validate());
+  if (!(max_player_speed_mps > 0))
+    return InvalidArgument("analyze: max_player_speed_mps must be > 0");
+  if (!(speed_smoothing_ms >= 0))
+    return InvalidArgument("analyze: smoothing_window_ms must be >= 0");
+  return OkStatus();
+}
+
+Result<std::unique_ptr<TrackStage>> TrackStage::Create(const TrackStageOptions& options) {
+  TL_RETURN_IF_ERROR(options.Validate());
+  std::unique_ptr<TrackStage> stage(new TrackStage(options));
+  TL_ASSIGN_OR_RETURN(stage->tracker_, Tracker::Create(options.tracker));
+  return stage;
+}
+
+void TrackStage::OnCut() {
+  tracker_->Reset();
+  motion_.Reset();
+  speeds_.clear();
+}
+
+Status TrackStage::Process(FrameWork& work) {
+  const Frame& frame = work.frame;
+  work.camera_motion.reset();
+  {
+    auto m = motion_.Process(frame.image, work.PeopleBoxes());
+    if (m && m->valid) work.camera_motion = m->image_from_previous;
+  }
+  TL_ASSIGN_OR_RETURN(auto states,
+                      tracker_->Update(work.people, frame.time_ms, work.camera_motion));
+  work.rows.clear();
+  work.row_person.clear();
+  work.removed_tracks.clear();
+  for (const auto& s : states) {
+    if (s.status == TrackStatus::kRemoved) {
+      work.removed_tracks.push_back(s.id);
+      speeds_.erase(s.id);
+      continue;
+    }
+    if (s.status != TrackStatus::kConfirmed || s.detection_index < 0) continue;
+    TrackingRow row;
+    row.frame = frame.index;
+    row.time_ms = frame.time_ms;
+    row.track_id = s.id;
+    row.box = work.people[static_cast<size_t>(s.detection_index)].box;
+    row.foot_px = row.box.FootPoint();
+    row.confidence = s.score;
+    if (work.homography) {
+      if (auto p = ProjectToPitch(*work.homography, {row.foot_px.x, row.foot_px.y});
+          p && work.region && Contains(*work.region, *p)) {
+        const cv::Point2d now(p->x, p->y);
+        Speed& t = speeds_[s.id];
+        bool accept = true;
+        if (t.last_m && frame.time_ms > t.last_ms) {
+          const double dt_s = (frame.time_ms - t.last_ms) / 1000.0;
+          const double v = cv::norm(now - *t.last_m) / dt_s;
+          if (v > options_.max_player_speed_mps && dt_s < 1.0) {
+            // A jump no player can make: an identity switch or a bad foot
+            // point. Keep the box, drop the position for this frame.
+            accept = false;
+            row.confidence *= 0.5;
+          } else {
+            const double alpha =
+                1.0 - std::exp(-dt_s * 1000.0 / std::max(options_.speed_smoothing_ms, 1.0));
+            t.speed_mps = t.speed_mps ? *t.speed_mps + alpha * (v - *t.speed_mps) : v;
+          }
+        }
+        if (accept) {
+          row.x_m = now.x;
+          row.y_m = now.y;
+          row.speed_mps = t.speed_mps;
+          t.last_m = now;
+          t.last_ms = frame.time_ms;
+        }
+      }
+    }
+    work.rows.push_back(std::move(row));
+    work.row_person.push_back(s.detection_index);
+  }
+  return OkStatus();
+}
+
+}  // namespace touchline
