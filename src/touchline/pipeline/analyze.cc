@@ -108,9 +108,13 @@ TeamStageOptions TeamOptions(const AnalyzeOptions& o, const PitchModel& pitch) {
 
 BallStageOptions BallOptions(const AnalyzeOptions& o) {
   BallStageOptions b;
-  b.greedy.max_speed_mps = o.max_ball_speed_mps;
-  b.greedy.max_jump_px = o.max_ball_jump_px;
-  b.greedy.max_lost_ms = o.ball_max_lost_ms;
+  b.tracker.kind = o.ball_tracker;
+  b.tracker.greedy.max_speed_mps = o.max_ball_speed_mps;
+  b.tracker.greedy.max_jump_px = o.max_ball_jump_px;
+  b.tracker.greedy.max_lost_ms = o.ball_max_lost_ms;
+  b.tracker.kalman.max_speed_mps = o.max_ball_speed_mps;
+  // The window is a post-match feature: real time keeps its latency budget.
+  b.window = o.ball_window && o.detections.empty() && o.mode == AnalyzeMode::kPostMatch;
   return b;
 }
 
@@ -175,7 +179,18 @@ Status RunOnline(const AnalyzeOptions& o, const StopFlag* stop, AnalyzeSummary& 
   TeamStage team(team_options);
   const BallStageOptions ball_options = BallOptions(o);
   TL_RETURN_IF_ERROR(ball_options.Validate());
-  BallStage ball(MakeGreedyBallTracker(ball_options.greedy));
+  std::unique_ptr<Detector> ball_window;
+  if (ball_options.window && ball_options.tracker.kind == BallTrackerKind::kKalman) {
+    DetectorOptions w = o.detector;
+    w.input_width_px = ball_options.tracker.kalman.window_width_px;
+    w.input_height_px = ball_options.tracker.kalman.window_height_px;
+    w.tiling.enabled = false;
+    w.pitch_mask.enabled = false;  // A crop has too little grass to find the pitch.
+    TL_ASSIGN_OR_RETURN(ball_window, Detector::Create(w));
+  }
+  TL_ASSIGN_OR_RETURN(auto ball_tracker,
+                      CreateBallTracker(ball_options.tracker, ball_window.get()));
+  BallStage ball(std::move(ball_tracker));
   WriteStageOptions write_options;
   write_options.dir = o.out_dir;
   write_options.final_outputs = realtime;

@@ -255,6 +255,14 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
       {"max_ball_speed_mps", Number(&o->max_ball_speed_mps)},
       {"max_ball_jump_px", Number(&o->max_ball_jump_px)},
       {"ball_max_lost_ms", Number(&o->ball_max_lost_ms)},
+      {"ball_tracker",
+       [o](const Json& v, const std::string& where) -> Status {
+         auto kind = v.is_string() ? BallTrackerKindFromString(v.get<std::string>()) : std::nullopt;
+         if (!kind) return InvalidArgument(where + ": expected \"kalman\" or \"greedy\"");
+         o->ball_tracker = *kind;
+         return OkStatus();
+       }},
+      {"ball_window", Boolean(&o->ball_window)},
       {"max_gap_fill_ms", Number(&o->max_gap_fill_ms)},
       {"link_max_gap_ms", Number(&o->link_max_gap_ms)},
       {"smoothing_window_ms", Number(&o->smoothing_window_ms)},

@@ -15,6 +15,7 @@
 #include "touchline/team/team_classifier.h"
 #include "touchline/team/team_voter.h"
 #include "touchline/team/torso_color.h"
+#include "touchline/track/ball_tracker.h"
 #include "touchline/track/camera_motion.h"
 #include "touchline/track/tracker.h"
 #include "touchline/util/json.h"
@@ -109,6 +110,14 @@ struct AnalyzeOptions {
   double max_ball_jump_px = 120.0;
   // The ball track ends when no ball is seen for this long (ms).
   double ball_max_lost_ms = 500.0;
+  // Ball tracker (track/ball_tracker.h): kalman (default: multiple
+  // hypotheses, gap filling, possession) or greedy (the earlier nearest-
+  // neighbour tracker; it uses the three fields above). ball_window: the
+  // kalman tracker's detection window (one small full-resolution pass
+  // around the predicted ball when no frame detection fits it), post-match
+  // only (real time keeps its latency budget) and not with --detections.
+  BallTrackerKind ball_tracker = BallTrackerKind::kKalman;
+  bool ball_window = true;
   // Post-match: gaps of at most this long are filled by interpolation
   // (players, ball); fragments ending and starting within link_max_gap_ms
   // with a plausible distance are linked into one identity.

@@ -13,8 +13,13 @@
 namespace touchline {
 
 struct BallStageOptions {
-  GreedyBallOptions greedy;  // The tracker the analyze wiring builds.
-  Status Validate() const { return greedy.Validate(); }
+  // The tracker the analyze wiring builds: kalman (default) or greedy.
+  BallTrackerOptions tracker;
+  // Kalman: a window detector (the frame detector's model at the window
+  // size, on a full-resolution crop around the prediction) when no frame
+  // detection fits the ball.
+  bool window = true;
+  Status Validate() const { return tracker.Validate(); }
 };
 
 class BallStage : public Stage {

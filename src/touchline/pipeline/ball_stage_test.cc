@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "touchline/pipeline/analyze_options.h"
+
 namespace touchline {
 namespace {
 
@@ -21,7 +23,7 @@ Detection Ball(double x, double y, float score = 0.7f) {
 TEST(BallStage, NominalOneTrackFollowsTheBallAndACutStartsANewOne) {
   BallStageOptions o;
   ASSERT_TRUE(o.Validate());
-  BallStage stage(MakeGreedyBallTracker(o.greedy));
+  BallStage stage(MakeGreedyBallTracker(o.tracker.greedy));
   track_id_t id = kInvalidTrackId;
   for (int f = 0; f < 5; ++f) {
     // The ball rolls 6 px a frame; a second, weaker ball-like blob far away.
@@ -49,10 +51,25 @@ TEST(BallStage, NominalOneTrackFollowsTheBallAndACutStartsANewOne) {
 
 TEST(BallStage, InvalidInputNamesTheField) {
   BallStageOptions o;
-  o.greedy.max_lost_ms = 0;
+  o.tracker.kind = BallTrackerKind::kGreedy;
+  o.tracker.greedy.max_lost_ms = 0;
   ASSERT_FALSE(o.Validate());
   EXPECT_NE(o.Validate().error().message.find("max_lost"), std::string::npos)
       << o.Validate().error().message;
+}
+
+TEST(BallStage, AnalyzeConfigPicksTheTrackerAndTheWindow) {
+  AnalyzeOptions o;
+  EXPECT_EQ(o.ball_tracker, BallTrackerKind::kKalman);  // The default.
+  EXPECT_TRUE(o.ball_window);
+  ASSERT_TRUE(ApplyAnalyzeConfig(Json::parse(R"({"ball_tracker": "greedy", "ball_window": false})"),
+                                 "cfg.json", &o));
+  EXPECT_EQ(o.ball_tracker, BallTrackerKind::kGreedy);
+  EXPECT_FALSE(o.ball_window);
+  auto bad = ApplyAnalyzeConfig(Json::parse(R"({"ball_tracker": "nearest"})"), "cfg.json", &o);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("ball_tracker"), std::string::npos) << bad.error().message;
+  EXPECT_EQ(o.ball_tracker, BallTrackerKind::kGreedy);  // Unchanged.
 }
 
 }  // namespace
