@@ -16,6 +16,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev googletest  # unit tests
   libbenchmark-dev         # bench/
   chromium                 # web UI end-to-end tests (playwright-core drives Debian chromium)
+  libpq-dev                # PostgreSQL tag store backend (libpq client)
+  postgresql-15            # PostgreSQL tag store tests: a throw-away cluster (scripts/services/postgres.sh)
+  slurm-wlm munge          # touchline batch --runner slurm tests: single-node Slurm (scripts/services/slurm.sh)
 )
 # Node.js and npm run the browser tests. Machines that already have them (for
 # example from NodeSource, whose nodejs package bundles npm and conflicts
