@@ -40,6 +40,11 @@ Status ImageCalibrationOptions::Validate() const {
   if (!(inlier_threshold_px > 0))
     return InvalidArgument("image_calibration.inlier_threshold_px must be > 0");
   if (min_inliers < 4) return InvalidArgument("image_calibration.min_inliers must be >= 4");
+  if (!(min_inlier_share >= 0 && min_inlier_share <= 1) ||
+      !(min_strong_precision_wide >= 0 && min_strong_precision_wide <= 1)) {
+    return InvalidArgument(
+        "image_calibration.min_inlier_share and min_strong_precision_wide must be in [0, 1]");
+  }
   if (min_strong_inliers < min_inliers) {
     return InvalidArgument("image_calibration.min_strong_inliers must be >= min_inliers");
   }
@@ -127,11 +132,30 @@ Result<ImageCalibration> ImageCalibrator::FromModel(const cv::Mat& bgr, const Pi
     return NotFound(fmt::format("landmark model: only {} pitch landmarks found (need {})",
                                 out.landmarks, o.min_landmarks));
   }
-  std::vector<Correspondence> points;
+  // Two keypoints found at one image point (the model hesitating between
+  // symmetric ones, e.g. the left and right box arcs): keep the more
+  // confident, since the pair would make the fit degenerate.
+  std::vector<PitchLandmark> kept;
+  const double same_px = 0.01 * bgr.cols;
   for (const auto& l : out.detected) {
+    bool drop = false;
+    for (const auto& other : out.detected) {
+      if (&other == &l || cv::norm(other.image_px - l.image_px) > same_px) continue;
+      if (other.confidence > l.confidence ||
+          (other.confidence == l.confidence && other.index < l.index))
+        drop = true;
+    }
+    if (!drop) kept.push_back(l);
+  }
+  std::vector<Correspondence> points;
+  for (const auto& l : kept) {
     const auto kp = FindDataset32Keypoint(pitch, l.index);
     if (!kp) continue;
     points.push_back({l.image_px, kp->position_m, kp->name});
+  }
+  if (static_cast<int>(points.size()) < o.min_landmarks) {
+    return NotFound(fmt::format("landmark model: only {} distinct pitch landmarks found (need {})",
+                                points.size(), o.min_landmarks));
   }
   const double threshold = o.inlier_threshold_px * bgr.cols / 1920.0;
   HomographyOptions ho;
@@ -185,26 +209,30 @@ Result<ImageCalibration> ImageCalibrator::FromModel(const cv::Mat& bgr, const Pi
   out.homography = h;
   out.landmark_inliers = CountInliers(h, points, threshold, &out.landmark_rms_px);
   out.precision = AlignmentScore(dist, pitch, hw, work_exclude, o.band_px).value_or(0);
+  out.precision_wide = AlignmentScore(dist, pitch, hw, work_exclude, 2 * o.band_px).value_or(0);
   out.supported_markings = SupportedMarkings(dist, pitch, hw, o.band_px, o.min_marking_support);
   const double inlier_share =
       static_cast<double>(out.landmark_inliers) / std::max(1, out.landmarks);
   out.quality = out.precision + inlier_share > 0
                     ? 2 * out.precision * inlier_share / (out.precision + inlier_share)
                     : 0;
-  if (out.landmark_inliers < o.min_inliers) {
+  if (out.landmark_inliers < o.min_inliers || inlier_share < o.min_inlier_share) {
     return NotFound(
-        fmt::format("landmark model: only {} of {} landmarks agree with one homography (need {})",
-                    out.landmark_inliers, out.landmarks, o.min_inliers));
+        fmt::format("landmark model: only {} of {} landmarks agree with one homography (need {} "
+                    "and a share of {:.2f})",
+                    out.landmark_inliers, out.landmarks, o.min_inliers, o.min_inlier_share));
   }
   const bool lines_agree =
       out.precision >= o.min_precision && out.supported_markings >= o.min_supported_markings;
-  if (!lines_agree && out.landmark_inliers < o.min_strong_inliers) {
-    return NotFound(
-        fmt::format("landmark model: {} inlier landmarks, and the pitch lines do not confirm the "
-                    "fit (precision {:.2f} on {} "
-                    "marking(s); need {:.2f} on {}, or {} inliers)",
-                    out.landmark_inliers, out.precision, out.supported_markings, o.min_precision,
-                    o.min_supported_markings, o.min_strong_inliers));
+  const bool strong = out.landmark_inliers >= o.min_strong_inliers &&
+                      out.precision_wide >= o.min_strong_precision_wide;
+  if (!lines_agree && !strong) {
+    return NotFound(fmt::format(
+        "landmark model: {} inlier landmarks, and the pitch lines do not confirm the fit "
+        "(precision {:.2f} on {} "
+        "marking(s); need {:.2f} on {}, or {} inliers and {:.2f} within twice the band)",
+        out.landmark_inliers, out.precision, out.supported_markings, o.min_precision,
+        o.min_supported_markings, o.min_strong_inliers, o.min_strong_precision_wide));
   }
   return out;
 }

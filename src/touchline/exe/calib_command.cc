@@ -518,8 +518,9 @@ int RunEvalPositions(const std::vector<std::string>& args) {
   parser.AddString("method", &method, "calibration: lines, model or both (default both)");
   parser.AddString("landmark-model", &landmark_model,
                    "pitch-landmark ONNX model (default models/pitch-landmarks/)");
-  parser.AddString("model", &detector_model,
-                   "detector model (default yolox-nano COCO at 960x544, as analyze)");
+  parser.AddString(
+      "model", &detector_model,
+      "detector model (default: DefaultDetectorModel(), models/yolox-nano-soccer, at 960x544)");
   parser.AddInt("max-frames", &options.max_frames,
                 "evaluate at most the first N frames (default all)");
   parser.AddBool("json", &json, "print the report as JSON on stdout");

@@ -53,6 +53,8 @@ ImageCalibrationResult FromCalibration(const ImageCalibration& c) {
   r.source = c.source;
   r.quality = c.quality;
   r.precision = c.precision;
+  r.precision_wide = c.precision_wide;
+  r.rms_px = c.landmark_rms_px;
   r.landmarks = c.landmarks;
   r.inliers = c.landmark_inliers;
   r.supported_markings = c.supported_markings;
@@ -160,7 +162,9 @@ Result<ImageCalibrationEvalReport> EvaluateImageCalibration(const fs::path& data
         model_r.error = c.error().message;
       }
     }
-    if (lines_calibrator) {
+    const bool lines_asked = std::find(o.methods.begin(), o.methods.end(),
+                                       ImageCalibrationMethod::kLines) != o.methods.end();
+    if (lines_calibrator && (lines_asked || !model_r.accepted)) {
       const auto t0 = std::chrono::steady_clock::now();
       auto c = lines_calibrator->Calibrate(image, DefaultPitchModel(), {});
       const double ms = Ms(t0);
@@ -248,6 +252,8 @@ OrderedJson ResultJson(const ImageCalibrationResult& r) {
   e["landmarks"] = r.landmarks;
   e["inliers"] = r.inliers;
   e["precision"] = r.precision;
+  e["precision_wide"] = r.precision_wide;
+  e["landmark_rms_px"] = r.rms_px;
   e["supported_markings"] = r.supported_markings;
   e["quality"] = r.quality;
   e["ms"] = r.ms;

@@ -44,7 +44,7 @@ struct ImageCalibrationResult {
   std::string error;
   double mean_px = 0, mean_m = 0;
   double ms = 0;
-  double quality = 0, precision = 0;
+  double quality = 0, precision = 0, precision_wide = 0, rms_px = 0;
   int landmarks = 0, inliers = 0, supported_markings = 0;
 };
 

@@ -86,12 +86,11 @@ Result<PositionEvalReport> EvaluatePositions(const fs::path& dataset_dir,
   }
 
   DetectorOptions det = o.detector;
-  if (det.model_path.empty()) {
-    det.model_path = ModelPath("yolox-nano-coco/yolox_nano.onnx").string();
-    if (det.input_width_px == 0) {
-      det.input_width_px = 960;
-      det.input_height_px = 544;
-    }
+  if (det.model_path.empty()) det.model_path = DefaultDetectorModel();
+  if (det.card_path.empty()) det.card_path = CardBesideModel(det.model_path);
+  if (det.input_width_px == 0) {
+    det.input_width_px = 960;
+    det.input_height_px = 544;
   }
   TL_ASSIGN_OR_RETURN(auto detector, Detector::Create(det));
   TL_ASSIGN_OR_RETURN(auto calibrator, ImageCalibrator::Create(o.calibration));

@@ -35,7 +35,8 @@ struct PositionEvalOptions {
   double gate_m = 2.0;
   double wrong_median_m = 2.0;
   ImageCalibrationOptions calibration;
-  DetectorOptions detector;  // model_path empty = yolox-nano COCO at 960x544, as analyze.
+  DetectorOptions detector;  // model_path empty = DefaultDetectorModel() (with its card) at
+                             // 960x544, as analyze.
   int max_frames = 0;        // 0 = all.
 
   Status Validate() const;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "touchline/calib/calibration_file.h"
+#include "touchline/calib/image_calibration.h"
 #include "touchline/util/log.h"
 
 namespace touchline {
@@ -37,10 +38,18 @@ CalibrateStage::CalibrateStage(PitchModel pitch, std::optional<Homography> given
 
 Result<Homography> CalibrateStage::CalibrateFromPitchLines(const FrameWork& work,
                                                            const std::vector<Box>& people) {
-  TL_ASSIGN_OR_RETURN(LineCalibration found, CalibrateFromLines(work.frame.image, pitch_, people,
-                                                                options_.line_calibration));
-  LogInfo("frame {}: calibrated from the pitch lines (precision {:.2f}, recall {:.2f})",
-          work.frame.index, found.precision, found.recall);
+  // The pitch-landmark model first (any camera), the line search when the
+  // model's result is refused (calib/image_calibration.h).
+  ImageCalibrationOptions image;
+  image.lines = options_.line_calibration;
+  TL_ASSIGN_OR_RETURN(ImageCalibration found,
+                      CalibrateFromImage(work.frame.image, pitch_, people, image));
+  LogInfo(
+      "frame {}: calibrated from the {} (landmarks {}, inliers {}, line precision {:.2f}, quality "
+      "{:.2f})",
+      work.frame.index,
+      found.source == ImageCalibrationMethod::kLines ? "pitch lines" : "landmark model",
+      found.landmarks, found.landmark_inliers, found.precision, found.quality);
   return found.homography;
 }
 
