@@ -6,7 +6,7 @@
 // cannot start, the calling test FAILS with the script's reason.
 //
 // Test binaries that use them run all their cases in one process (CTest
-// registers such a binary as one test, `*_suite_test.cc`), so the service
+// registers such a binary as one test, e.g. tagging/suite/), so the service
 // starts once per binary.
 #pragma once
 
