@@ -8,7 +8,8 @@
 # usage: scripts/services/postgres.sh start DIR      (prints TOUCHLINE_PG_URI=...)
 #        scripts/services/postgres.sh createdb DIR NAME   (prints the database URI)
 #        scripts/services/postgres.sh stop DIR
-# Durability is off (fsync=off): the cluster is for tests only.
+# Durability is off (fsync=off) for tests; TOUCHLINE_PG_DURABLE=1 keeps
+# PostgreSQL's defaults (fsync, synchronous_commit) for benchmarks.
 set -euo pipefail
 cmd="${1:?usage: postgres.sh start|createdb|stop DIR [NAME]}"
 dir="${2:?usage: postgres.sh start|createdb|stop DIR [NAME]}"
@@ -45,8 +46,10 @@ case "$cmd" in
       as_owner "$bin/initdb" -D "$dir/data" -U touchline --auth=trust -E UTF8 --locale=C.UTF-8 \
         --no-sync >"$dir/initdb.log" 2>&1 || { cat "$dir/initdb.log" >&2; fail "initdb failed"; }
     fi
+    durability="-c fsync=off -c synchronous_commit=off -c full_page_writes=off"
+    [ "${TOUCHLINE_PG_DURABLE:-0}" = 1 ] && durability=""
     as_owner "$bin/pg_ctl" -D "$dir/data" -l "$dir/server.log" -w -t 60 \
-      -o "-c listen_addresses='' -k $dir -c fsync=off -c synchronous_commit=off -c full_page_writes=off -c max_connections=50" \
+      -o "-c listen_addresses='' -k $dir $durability -c max_connections=50" \
       start >/dev/null || fail "the server did not start"
     echo "TOUCHLINE_PG_URI=$(uri postgres)"
     ;;

@@ -57,8 +57,10 @@ munged --force --key-file="$dir/munge/munge.key" --socket="$dir/munge/munge.sock
 host="$(hostname -s)"
 cpus="$(nproc)"
 mem_mb="$(awk '/MemTotal/ {print int($2 / 1024 * 0.8)}' /proc/meminfo)"
-# Free TCP ports for slurmctld and slurmd.
-read -r ctld_port d_port < <(python3 - <<'PY' 2>/dev/null || echo "16817 16818"
+# Free TCP ports for slurmctld and slurmd (python3 asks the kernel; without
+# it, two random high ports).
+fallback="$((20000 + RANDOM % 20000)) $((40000 + RANDOM % 20000))"
+read -r ctld_port d_port < <(python3 - <<'PY' 2>/dev/null || echo "$fallback"
 import socket
 s1, s2 = socket.socket(), socket.socket()
 s1.bind(("127.0.0.1", 0)); s2.bind(("127.0.0.1", 0))
