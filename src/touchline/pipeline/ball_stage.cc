@@ -10,7 +10,10 @@ Status BallStage::Process(FrameWork& work) {
   ball_frame.people = work.people;
   ball_frame.homography = work.homography;
   ball_frame.image_from_previous = work.camera_motion;
-  ball_frame.image = &work.frame.image;
+  // The image (for the Kalman tracker's detection window) only on frames the
+  // detector ran on: between them the detection rate's budget holds and the
+  // tracker predicts.
+  ball_frame.image = work.detected ? &work.frame.image : nullptr;
   TL_ASSIGN_OR_RETURN(auto row, tracker_->Update(ball_frame));
   if (row) {
     row->frame = work.frame.index;

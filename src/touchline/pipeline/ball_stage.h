@@ -1,8 +1,9 @@
 // Ball stage: the ball of each frame from a ball tracker of track/
 // (track/ball_tracker.h), fed with the frame's ball and people detections,
 // its calibration, the camera motion and the image. On frames between two
-// detector runs it gets no ball detections, so a tracker that predicts
-// carries the ball and the greedy baseline reports none.
+// detector runs it gets no ball detections (and no image, so no detection
+// window either), so a tracker that predicts carries the ball and the
+// greedy baseline reports none.
 #pragma once
 
 #include <memory>
