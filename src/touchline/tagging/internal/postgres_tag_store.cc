@@ -431,12 +431,16 @@ Status PostgresTagStore::AppendEdit(revision_t revision, tag_id_t tag_id, match_
   return OkStatus();
 }
 
-Result<tag_id_t> PostgresTagStore::InsertTagLocked(const Tag& tag, const std::string& now) {
+Result<tag_id_t> PostgresTagStore::InsertTagLocked(const Tag& tag, const std::string& now,
+                                                   revision_t revision) {
   TL_RETURN_IF_ERROR(ValidateTag(tag));
+  // The revision is the history row's, taken under the writer lock (the
+  // caller's transaction), so the tag row is written with it at once and
+  // after_json carries it: two statements per tag.
   Tag stored = tag;
   stored.created_at = now;
   stored.updated_at = now;
-  stored.revision = 0;
+  stored.revision = revision;
   auto r = db_.Query(
       "INSERT INTO tags(match_id, analyst_id, session_id, start_ms, end_ms, code, qualifiers, "
       "players, team, x_m, y_m, notes, created_at, updated_at, revision, external_id, "
@@ -449,15 +453,8 @@ Result<tag_id_t> PostgresTagStore::InsertTagLocked(const Tag& tag, const std::st
                     tag.code, tag.start_ms, tag.match_id, tag.analyst_id, tag.session_id)));
   }
   stored.id = r->Int(0, 0);
-  // As in SQLite: the revision is the history row's, taken under the writer
-  // lock, and the after_json carries it.
-  TL_ASSIGN_OR_RETURN(revision_t rev,
-                      db_.QueryInt("SELECT COALESCE(MAX(revision), 0) + 1 FROM tag_edits"));
-  stored.revision = rev;
-  TL_RETURN_IF_ERROR(AppendEdit(rev, stored.id, stored.match_id, EditKind::kCreate,
+  TL_RETURN_IF_ERROR(AppendEdit(revision, stored.id, stored.match_id, EditKind::kCreate,
                                 stored.analyst_id, now, "", ToJson(stored).dump()));
-  TL_RETURN_IF_ERROR(
-      db_.Query("UPDATE tags SET revision = $1 WHERE id = $2", {PgInt(rev), PgInt(stored.id)}));
   return stored.id;
 }
 
@@ -475,10 +472,12 @@ Result<std::vector<tag_id_t>> PostgresTagStore::AddTags(const std::vector<Tag>& 
   }
   TL_ASSIGN_OR_RETURN(auto tx, PgTransaction::Begin(&db_, PgTransaction::Kind::kWrite));
   std::string now = NowIso8601();
+  TL_ASSIGN_OR_RETURN(revision_t next,
+                      db_.QueryInt("SELECT COALESCE(MAX(revision), 0) + 1 FROM tag_edits"));
   std::vector<tag_id_t> ids;
   ids.reserve(tags.size());
   for (const auto& tag : tags) {
-    TL_ASSIGN_OR_RETURN(tag_id_t id, InsertTagLocked(tag, now));
+    TL_ASSIGN_OR_RETURN(tag_id_t id, InsertTagLocked(tag, now, next++));
     ids.push_back(id);
   }
   TL_RETURN_IF_ERROR(tx.Commit());

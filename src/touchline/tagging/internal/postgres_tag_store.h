@@ -66,7 +66,9 @@ class PostgresTagStore final : public TagStore {
   Status Migrate(bool create);
   Result<Tag> UpdateTagChecked(const Tag& tag, std::optional<revision_t> expected,
                                analyst_id_t editor_id);
-  Result<tag_id_t> InsertTagLocked(const Tag& tag, const std::string& now);
+  // Inserts one tag with revision `revision` and its history row, inside
+  // the caller's write transaction.
+  Result<tag_id_t> InsertTagLocked(const Tag& tag, const std::string& now, revision_t revision);
   Status AppendEdit(revision_t revision, tag_id_t tag_id, match_id_t match_id, EditKind kind,
                     analyst_id_t editor_id, const std::string& at, const std::string& before,
                     const std::string& after);
