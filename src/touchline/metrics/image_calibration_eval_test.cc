@@ -1,0 +1,88 @@
+#include "touchline/metrics/image_calibration_eval.h"
+
+#include <gtest/gtest.h>
+
+#include "touchline/metrics/position_eval.h"
+#include "touchline/testing/test_data.h"
+
+namespace touchline {
+namespace {
+
+// The first valid image of pitch-keypoints (a DFL wide shot), the model and
+// "both" on it: "both" is the model's result where the model accepts, and
+// the model calibrates it to its labels.
+TEST(ImageCalibrationEval, ScoresMethodsOnTheSameImagesAgainstTheLabels) {
+  const auto dataset = testing::RequireData("pitch-keypoints");
+  ImageCalibrationEvalOptions o;
+  o.split = "valid";
+  o.max_images = 1;
+  o.methods = {ImageCalibrationMethod::kModel, ImageCalibrationMethod::kBoth};
+  auto r = EvaluateImageCalibration(dataset, o);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  ASSERT_EQ(r->methods.size(), 2u);
+  ASSERT_EQ(r->per_image.size(), 1u);
+  for (const auto& img : r->per_image) {
+    ASSERT_EQ(img.results.size(), 2u);
+    if (img.results[0].accepted) {
+      EXPECT_TRUE(img.results[1].accepted);
+      EXPECT_EQ(img.results[1].source, ImageCalibrationMethod::kModel);
+      EXPECT_DOUBLE_EQ(img.results[1].mean_px, img.results[0].mean_px);
+    }
+    // The label's own homography fits its points to a few px (the reference).
+    EXPECT_LT(img.label_fit_px, 10.0);
+  }
+  const auto j = r->ToJson(false);
+  for (const char* key : {"images", "accepted", "correct", "reprojection_px", "pitch_error_m",
+                          "ms_per_image", "method", "methods"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["method"], "model");
+  EXPECT_EQ(j["images"], 1);
+  EXPECT_EQ(j["accepted"], 1);
+  EXPECT_EQ(j["correct"], 1);  // Mean keypoint error <= 20 px at 1920x1080.
+  EXPECT_LE(j["correct"].get<int>(), j["accepted"].get<int>());
+}
+
+TEST(ImageCalibrationEval, BadFoldersAreClearErrors) {
+  const auto tmp = testing::TempDir();
+  auto r = EvaluateImageCalibration(tmp, {});
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find("labels"), std::string::npos) << r.error().message;
+  ImageCalibrationEvalOptions o;
+  o.methods.clear();
+  EXPECT_FALSE(EvaluateImageCalibration(tmp, o).has_value());
+
+  auto p = EvaluatePositions(tmp, {});
+  ASSERT_FALSE(p.has_value());
+  EXPECT_NE(p.error().message.find("players_on_pitch.json"), std::string::npos)
+      << p.error().message;
+  PositionEvalOptions bad;
+  bad.gate_m = 0;
+  EXPECT_FALSE(bad.Validate().has_value());
+}
+
+// One players-on-pitch frame end to end: labelled foot points through the
+// estimated homography land near their labelled positions, and detected
+// players are matched within the gate.
+TEST(PositionEval, OneFrameEndToEnd) {
+  const auto dataset = testing::RequireData("players-on-pitch");
+  PositionEvalOptions o;
+  o.max_frames = 1;
+  o.calibration.method = ImageCalibrationMethod::kModel;
+  auto r = EvaluatePositions(dataset, o);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_EQ(r->all.frames, 1);
+  ASSERT_EQ(r->all.calibrated, 1) << r->per_frame[0].error;
+  EXPECT_EQ(r->all.wrong_calibrations, 0);
+  EXPECT_GT(r->all.gt_players, 10);
+  EXPECT_LT(r->all.calibration_error_m.median, 1.5);
+  EXPECT_GE(r->all.positioned, r->all.gt_players * 6 / 10);
+  const auto j = r->ToJson(false);
+  for (const char* key : {"frames", "calibrated", "wrong_calibrations", "gt_players", "positioned",
+                          "recall", "error_m", "calibration_error_m", "held_out"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+}
+
+}  // namespace
+}  // namespace touchline
