@@ -9,6 +9,22 @@ option(TOUCHLINE_SERVER_ENABLED "Build the HTTP server and web UI host" ON)
 option(TOUCHLINE_BUILD_TESTS "Build unit tests" ON)
 option(TOUCHLINE_BUILD_BENCH "Build benchmarks" ON)
 option(TOUCHLINE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# libFuzzer targets (fuzz/, doc/testing.md): need Clang and the sanitizer build.
+option(TOUCHLINE_FUZZ "Build the libFuzzer targets in fuzz/ (Clang, with TOUCHLINE_SANITIZE)" OFF)
+
+if(TOUCHLINE_FUZZ AND NOT (TOUCHLINE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang"))
+  message(FATAL_ERROR "TOUCHLINE_FUZZ needs TOUCHLINE_SANITIZE=ON and Clang (scripts/build.sh --sanitize-clang)")
+endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # libstdc++ 12 offers <expected> (Result<T>, util/status.h) only when
+  # __cpp_concepts >= 202002L, for conditionally trivial special members
+  # (P0848). Clang 16 implements P0848 but still reports 201907L; Clang 14
+  # does not implement it and cannot build Touchline (doc/testing.md).
+  if(CMAKE_CXX_COMPILER_VERSION VERSION_LESS 16)
+    message(FATAL_ERROR "Clang ${CMAKE_CXX_COMPILER_VERSION} cannot compile libstdc++'s std::expected; use clang++-16")
+  endif()
+  add_compile_options(-Wno-macro-redefined -D__cpp_concepts=202002L)
+endif()
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
   message(FATAL_ERROR "In-source builds are not allowed; use cmake -B build")
@@ -35,6 +51,10 @@ if(TOUCHLINE_BUILD_TESTS)
 endif()
 
 add_subdirectory(src/touchline)
+
+if(TOUCHLINE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(TOUCHLINE_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   find_package(benchmark QUIET)

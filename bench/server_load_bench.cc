@@ -105,7 +105,8 @@ void Analyst(int port, int index, Clock::time_point deadline, const Options& opt
                         "application/json");
   });
   if (!signin || signin->status != 200) {
-    stats.Error("POST analysts", signin ? std::to_string(signin->status) : "no answer");
+    stats.Error("POST analysts", signin ? std::to_string(signin->status)
+                                        : "no answer: " + httplib::to_string(signin.error()));
     return;
   }
   static const char* kCodes[] = {"attacking.pass", "attacking.shot", "defending.tackle",
@@ -123,7 +124,8 @@ void Analyst(int port, int index, Clock::time_point deadline, const Options& opt
       return client->Post("/api/matches/1/tags", Auth(), body.dump(), "application/json");
     });
     if (!res || res->status != 201) {
-      stats.Error("POST tag", res ? std::to_string(res->status) + " " + res->body : "no answer");
+      stats.Error("POST tag", res ? std::to_string(res->status) + " " + res->body
+                                  : "no answer: " + httplib::to_string(res.error()));
       continue;
     }
     auto tag = ParseJson(res->body, "POST answer");
@@ -142,8 +144,8 @@ void Analyst(int port, int index, Clock::time_point deadline, const Options& opt
                              "application/json");
       });
       if (!patched || patched->status != 200) {
-        stats.Error("PATCH tag",
-                    patched ? std::to_string(patched->status) + " " + patched->body : "no answer");
+        stats.Error("PATCH tag", patched ? std::to_string(patched->status) + " " + patched->body
+                                         : "no answer: " + httplib::to_string(patched.error()));
       } else {
         ack.patched.push_back(id);
       }
@@ -162,7 +164,8 @@ void Poller(int port, Clock::time_point deadline, Stats& stats) {
     auto res = client->Get("/api/matches/1/changes?since=" + std::to_string(revision), Auth());
     stats.Add("GET changes", std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     if (!res || res->status != 200) {
-      stats.Error("GET changes", res ? std::to_string(res->status) : "no answer");
+      stats.Error("GET changes", res ? std::to_string(res->status)
+                                     : "no answer: " + httplib::to_string(res.error()));
     } else if (auto j = ParseJson(res->body, "changes"); j) {
       revision = j->at("revision").get<long long>();
     }
@@ -185,7 +188,8 @@ void Reader(int port, int index, const std::string& video, const std::string& ur
     stats.Add("GET video range",
               std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     if (!res || res->status != 206) {
-      stats.Error("GET video range", res ? std::to_string(res->status) : "no answer");
+      stats.Error("GET video range", res ? std::to_string(res->status)
+                                         : "no answer: " + httplib::to_string(res.error()));
     } else if (res->body != video.substr(first, last - first + 1)) {
       stats.Error("GET video range", "bytes differ from the file at " + std::to_string(first));
     }
@@ -254,7 +258,8 @@ int Run(const Options& options) {
   for (const Acknowledged& a : acks) {
     auto res = client->Get("/api/matches/1/tags?analyst=" + a.analyst, Auth());
     if (!res || res->status != 200) {
-      stats.Error("GET tags (check)", res ? std::to_string(res->status) : "no answer");
+      stats.Error("GET tags (check)", res ? std::to_string(res->status)
+                                          : "no answer: " + httplib::to_string(res.error()));
       continue;
     }
     auto body = ParseJson(res->body, "tags");

@@ -13,6 +13,12 @@ function(touchline_apply_common_settings target)
     target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
+  if(TOUCHLINE_FUZZ)
+    # Coverage instrumentation for libFuzzer in every library, so that the
+    # fuzz targets (fuzz/) reuse the sanitizer build's objects; programs that
+    # are not fuzz targets get the no-op callbacks of the sanitizer runtime.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 endfunction()
 
 # touchline_add_library(NAME track SOURCES a.cc b.cc DEPS touchline::math ... PRIVATE_DEPS ...)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Configures and builds Touchline. usage: scripts/build.sh [--sanitize] [cmake targets...]
-# Release build in build/, address+undefined sanitizer build in build-asan/.
+# Configures and builds Touchline. usage: scripts/build.sh [--sanitize|--sanitize-clang] [cmake targets...]
+# Release build in build/, address+undefined sanitizer build in build-asan/;
+# --sanitize-clang: the same sanitizer build with Clang 16 plus the libFuzzer
+# targets (fuzz/, doc/testing.md) in build-asan-clang/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${TOUCHLINE_BUILD_DIR:-$root/build}"
@@ -12,6 +14,11 @@ if [ "${1:-}" = "--sanitize" ]; then
   # traces, and the build is about a third faster than RelWithDebInfo on CI.
   cmake_args=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DTOUCHLINE_SANITIZE=ON
               -DTOUCHLINE_BUILD_BENCH=OFF)
+elif [ "${1:-}" = "--sanitize-clang" ]; then
+  shift
+  build_dir="${TOUCHLINE_ASAN_CLANG_BUILD_DIR:-$root/build-asan-clang}"
+  cmake_args=(-DCMAKE_CXX_COMPILER=clang++-16 -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1"
+              -DTOUCHLINE_SANITIZE=ON -DTOUCHLINE_FUZZ=ON -DTOUCHLINE_BUILD_BENCH=OFF)
 fi
 generator=()
 if command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi

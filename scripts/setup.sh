@@ -15,6 +15,7 @@ PACKAGES=(
   libcpp-httplib-dev       # HTTP server for `touchline serve`
   libgtest-dev libgmock-dev googletest  # unit tests
   libbenchmark-dev         # bench/
+  clang-16 libclang-rt-16-dev  # Clang sanitizer build + libFuzzer targets (build.sh --sanitize-clang; doc/testing.md: why 16)
   chromium                 # web UI end-to-end tests (playwright-core drives Debian chromium)
   libpq-dev                # PostgreSQL tag store backend (libpq client)
   postgresql-15            # PostgreSQL tag store tests: a throw-away cluster (scripts/services/postgres.sh)

@@ -29,7 +29,11 @@ int HttpStatusFor(ErrorCode code) {
 void ReplyJson(httplib::Response& res, int status, const Json& body) {
   res.status = status;
   res.set_header("Cache-Control", "no-store");
-  res.set_content(body.dump(), "application/json");
+  // Error messages quote the request (a query's text, a field's value) and
+  // stored text may come from imported files, so a string may hold bytes
+  // that are not UTF-8; they are written as U+FFFD instead of making dump()
+  // throw, which turned a 400 into a 500 (found by fuzz/http_api_fuzz.cc).
+  res.set_content(body.dump(-1, ' ', false, Json::error_handler_t::replace), "application/json");
 }
 
 void ReplyError(httplib::Response& res, int status, std::string_view message) {

@@ -1,0 +1,10 @@
+// CVAT XML point annotations (`eval calibration` on SoccerTrack cameras).
+#include "fuzz_target.h"
+#include "touchline/metrics/calibration_eval.h"
+
+namespace {
+void Run(std::string_view data) {
+  (void)touchline::ReadCvatPoints(touchline::fuzz::WriteScratchFile("camera.xml", data));
+}
+}  // namespace
+TOUCHLINE_FUZZ_TARGET(cvat, Run);
