@@ -13,6 +13,8 @@ namespace {
 constexpr double kGoalHalfWidthM = 3.66;
 constexpr double kPenaltyAreaDepthM = 16.5;
 constexpr double kPenaltyAreaHalfWidthM = 20.16;
+// A fast ball that vanishes is judged where it was heading this much later (s).
+constexpr double kLookAheadS = 0.1;
 
 struct Vec {
   double x = 0, y = 0;
@@ -178,15 +180,19 @@ class Engine {
   }
 
   // Classifies a ball that left the pitch at `b` (last point inside or first
-  // outside).
-  void ClassifyExit(Vec b, DeadBall& dead) const {
+  // outside) moving with velocity `v` (when known): over the goal line, the
+  // goal test uses where its path crossed the line, not where it was seen
+  // beyond it (a ball angled past a post ends up behind the goal).
+  void ClassifyExit(Vec b, std::optional<Vec> v, DeadBall& dead) const {
     const double to_goal_line = std::min(std::abs(b.x), std::abs(b.x - L()));
     const double to_touchline = std::min(std::abs(b.y), std::abs(b.y - W()));
     const bool over_goal_line =
         b.x < 0 || b.x > L() || (to_goal_line < to_touchline && b.y >= 0 && b.y <= W());
     if (over_goal_line) {
       dead.goal_x = std::abs(b.x) < std::abs(b.x - L()) ? 0.0 : L();
-      dead.reason = std::abs(b.y - W() / 2) <= kGoalHalfWidthM + o_.goal_post_margin_m &&
+      double y_cross = b.y;
+      if (v && std::abs(v->x) > 1e-6) y_cross = b.y - v->y * (b.x - dead.goal_x) / v->x;
+      dead.reason = std::abs(y_cross - W() / 2) <= kGoalHalfWidthM + o_.goal_post_margin_m &&
                             (b.x < -o_.out_margin_m || b.x > L() + o_.out_margin_m)
                         ? DeadReason::kGoal
                         : DeadReason::kOutGoalLine;
@@ -217,10 +223,16 @@ class Engine {
       if (alive) {
         if (!b) {
           if (last_seen && T(i) - T(*last_seen) > o_.missing_dead_s) {
-            const Vec p = *Ball(*last_seen);
+            Vec p = *Ball(*last_seen);
             DeadBall dead{*last_seen + 1,      n_, DeadReason::kStoppage, p, T(*last_seen),
                           F(*last_seen).frame, 0};
-            if (DistanceToLine(p) <= o_.line_proximity_m || Outside(p, 0)) ClassifyExit(p, dead);
+            // A fast ball lost from view (into the net, over a line) is
+            // judged where it was heading kLookAheadS later.
+            auto v = Velocity(*last_seen, T(*last_seen) - o_.touch_window_s, T(*last_seen));
+            if (v && Norm(*v) > o_.flyby_speed_mps) {
+              p = Vec{p.x + v->x * kLookAheadS, p.y + v->y * kLookAheadS};
+            }
+            if (DistanceToLine(p) <= o_.line_proximity_m || Outside(p, 0)) ClassifyExit(p, v, dead);
             // Frames since the last sighting were alive only provisionally.
             for (size_t k = *last_seen + 1; k <= i; ++k) alive_[k] = false;
             open = dead;
@@ -250,7 +262,7 @@ class Engine {
             clip(p.y, b->y, W());
             cross = Vec{p.x + t_best * (b->x - p.x), p.y + t_best * (b->y - p.y)};
           }
-          ClassifyExit(*b, dead);
+          ClassifyExit(*b, Velocity(i, T(i) - o_.touch_window_s, T(i)), dead);
           dead.where = cross;
           open = dead;
           alive = false;

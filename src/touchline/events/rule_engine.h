@@ -58,7 +58,9 @@ struct RuleEngineOptions {
   // widened by goal_mouth_margin_m each side.
   double shot_min_speed_mps = 12.0;
   double shot_max_distance_m = 30.0;
-  double goal_mouth_margin_m = 1.0;
+  // 4 m: chosen on synthetic training seeds 1-10 (doc/events.md): a shot
+  // that misses still counts as one.
+  double goal_mouth_margin_m = 4.0;
   // A goal needs the ball over the goal line (by out_margin_m) between the
   // posts plus goal_post_margin_m (ball radius and tracking error).
   double goal_post_margin_m = 0.25;

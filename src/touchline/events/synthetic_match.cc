@@ -12,6 +12,11 @@ namespace touchline::events {
 namespace {
 
 constexpr double kL = 105, kW = 68, kDt = 0.04;
+// Players off the ball jog back towards their place in the shape at up to
+// kShapeMps, slowing as they get there (speed = distance x kShapeGain per
+// second); a player with a target (a run, a carry) moves at his own cap,
+// kRunMps unless the run sets it.
+constexpr double kShapeMps = 3.0, kShapeGain = 1.0, kRunMps = 7.0;
 
 struct P {
   double x = 0, y = 0;
@@ -36,6 +41,7 @@ class Generator {
     }
     pos_ = slot_;
     target_.assign(22, std::nullopt);
+    speed_cap_.assign(22, kRunMps);
     data_.source = fmt::format("synthetic match seed {}", o.seed);
     data_.periods = {PeriodInfo{1, AttackDirection::kLeftToRight, true}};
   }
@@ -46,9 +52,11 @@ class Generator {
     int holder = 10;
     pos_[10] = {kL / 2, kW / 2};
     pos_[9] = {kL / 2 - 1, kW / 2 + 8};
+    target_[10] = P{kL / 2, kW / 2};  // The taker stays on the spot.
     Idle(1.0, std::nullopt);
-    Idle(0.4, pos_[10]);
-    AddEvent(EventType::kKickOff, t_, t_, holder);
+    Idle(U(0.1, 2.0), pos_[10]);
+    target_[10].reset();
+    AddEvent(EventType::kKickOff, t_ - kDt, t_ - kDt, holder);
     restart_taken_ = true;
     while (t_ < end) {
       // A set piece's taker plays the ball at once; anyone else carries first.
@@ -82,9 +90,9 @@ class Generator {
     for (int i = 0; i < 22; ++i) {
       P goal = target_[i].value_or(P{std::clamp(slot_[i].x + shift, 1.0, kL - 1),
                                      slot_[i].y + (ball ? (ball->y - kW / 2) * 0.2 : 0)});
-      const double vmax = target_[i] ? 7.0 : 3.0;
       const double dx = goal.x - pos_[i].x, dy = goal.y - pos_[i].y;
       const double d = std::hypot(dx, dy);
+      const double vmax = target_[i] ? speed_cap_[i] : std::min(kShapeMps, kShapeGain * d);
       const double step = std::min(d, vmax * kDt);
       if (d > 1e-9) {
         pos_[i].x += dx / d * step;
@@ -117,14 +125,18 @@ class Generator {
     return events_.back();
   }
 
-  // Ball at the holder's feet for `seconds`, moving towards the goal.
+  // Ball at the holder's feet for `seconds`, mostly towards the goal (some
+  // carries go sideways or back), at a dribbling speed of 1.5-6 m/s.
   void Carry(int holder, double seconds) {
     const double start = t_;
-    const P dest{std::clamp(pos_[holder].x + (GoalX(holder) > 50 ? 1 : -1) * U(2, 10), 2.0, kL - 2),
-                 std::clamp(pos_[holder].y + U(-5, 5), 3.0, kW - 3)};
+    const P dest{
+        std::clamp(pos_[holder].x + (GoalX(holder) > 50 ? 1 : -1) * U(-3, 10), 2.0, kL - 2),
+        std::clamp(pos_[holder].y + U(-6, 6), 3.0, kW - 3)};
     target_[holder] = dest;
+    speed_cap_[holder] = U(1.5, 6.0);
     for (double s = 0; s < seconds; s += kDt) Step(pos_[holder]);
     target_[holder].reset();
+    speed_cap_[holder] = kRunMps;
     AddEvent(EventType::kCarry, start, t_ - kDt, holder);
   }
 
@@ -132,13 +144,21 @@ class Generator {
   void Fly(P from, P to, double speed, std::optional<int> runner) {
     const double d = std::hypot(to.x - from.x, to.y - from.y);
     const double dur = std::max(d / speed, kDt);
-    if (runner) target_[*runner] = to;
+    if (runner) {
+      // The runner times his run to meet the ball (1.5-7 m/s).
+      target_[*runner] = to;
+      const double run = std::hypot(to.x - pos_[*runner].x, to.y - pos_[*runner].y);
+      speed_cap_[*runner] = std::clamp(run / dur, 1.5, kRunMps);
+    }
     const int steps = std::max(1, static_cast<int>(std::ceil(dur / kDt - 1e-9)));
     for (int k = 1; k <= steps; ++k) {
       const double u = std::min(1.0, k * kDt / dur);
       Step(P{from.x + u * (to.x - from.x), from.y + u * (to.y - from.y)});
     }
-    if (runner) target_[*runner].reset();
+    if (runner) {
+      target_[*runner].reset();
+      speed_cap_[*runner] = kRunMps;
+    }
   }
 
   // Play goes on (ball at `ball`) until `player` has run to `at`.
@@ -169,20 +189,25 @@ class Generator {
     target_[taker] = spot;
     Idle(3.0, std::nullopt);
     WaitFor(taker, spot, std::nullopt);
-    Idle(0.4, spot);
+    target_[taker] = spot;  // He stays on the ball until he plays it.
+    // The taker holds the ball on the spot for a moment before he plays it.
+    Idle(U(0.1, 2.0), spot);
     target_[taker].reset();
-    AddEvent(type, t_, t_, taker);
+    AddEvent(type, t_ - kDt, t_ - kDt, taker);
     restart_taken_ = true;
     return taker;
   }
 
   int Play(int holder, bool carry) {
-    if (carry) Carry(holder, U(0.6, 2.5));
+    // One reception in five is played first time (a touch, then the kick).
+    if (carry) Carry(holder, Chance(0.2) ? U(0.04, 0.3) : U(0.6, 2.5));
     const P from = pos_[holder];
     const TeamSide team = Team(holder);
     const double gx = GoalX(holder);
     const double to_goal = std::hypot(gx - from.x, kW / 2 - from.y);
-    const double kick = t_;
+    // The kick: the last frame with the ball at his feet (the flight starts
+    // on the next one), as Metrica times a pass.
+    const double kick = t_ - kDt;
     if (to_goal < 28 && Chance(o_.shot_probability_in_range)) return Shot(holder, from, kick);
     if (Chance(o_.out_probability)) return Out(holder, from, kick);
     // Pass to a team-mate ahead where possible.
@@ -196,7 +221,8 @@ class Generator {
     const int receiver = mates[static_cast<size_t>(U(0, 1) * mates.size()) % mates.size()];
     P to{std::clamp(pos_[receiver].x + U(-2, 2), 1.0, kL - 1),
          std::clamp(pos_[receiver].y + U(-2, 2), 1.0, kW - 1)};
-    const double speed = U(11, 20);
+    // Mean flight speeds of Metrica Sample Game 1's passes: q10 7 m/s, q90 19 m/s.
+    const double speed = U(7, 19);
     const size_t pass_index = events_.size();
     Event& pass = AddEvent(EventType::kPass, kick, kick, holder);
     pass.start_x_m = from.x;
@@ -301,6 +327,7 @@ class Generator {
   TrackingData data_;
   std::vector<P> slot_, pos_;
   std::vector<std::optional<P>> target_;
+  std::vector<double> speed_cap_;
   std::vector<Event> events_;
   double t_ = 0;
   long long frame_ = 0;

@@ -8,6 +8,7 @@
 
 #include "touchline/events/event.h"
 #include "touchline/events/kick_classifier.h"
+#include "touchline/events/learned_engine.h"
 #include "touchline/events/metrica_events.h"
 #include "touchline/events/rule_engine.h"
 #include "touchline/events/synthetic_match.h"
@@ -24,42 +25,198 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int RunEventsTrain(const std::vector<std::string>& args) {
-  std::string seeds_text = "1-20", out;
-  double minutes = 15;
-  events::KickTrainingOptions options;
-  FlagParser parser(
-      "touchline events train --out MODEL.yml [--seeds 1-20] [--minutes 15] [--trees 100]",
-      "Trains the hybrid's learned shot classifier (a random forest over what the ball did "
-      "after each kick, doc/events.md) on seeded synthetic matches, and writes the model and "
-      "MODEL.card.json.");
-  parser.AddString("out", &out, "model file to write (OpenCV YAML)", true);
-  parser.AddString(
-      "seeds", &seeds_text,
-      "synthetic match seeds: a list and/or ranges, e.g. 1-20 or 1,4,9 (default 1-20)");
-  parser.AddDouble("minutes", &minutes, "minutes per synthetic match (default 15)");
-  parser.AddInt("trees", &options.trees, "forest size (default 100)");
-  parser.AddInt("max-depth", &options.max_depth, "tree depth (default 8)");
-  double shot_probability = events::SyntheticMatchOptions{}.shot_probability_in_range;
-  parser.AddDouble("shot-probability", &shot_probability,
-                   "generator: chance that a kick within 28 m of goal is a shot (default 0.35)");
-  int exit_code = kExitOk;
-  if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
-  // "1,2,7" or ranges "1-20".
+// "1,2,7" or ranges "1-20"; nullopt (after printing the error) when malformed.
+std::optional<std::vector<long long>> ParseSeeds(const std::string& flag, const std::string& text) {
   std::vector<long long> seeds;
-  for (const auto& part : Split(seeds_text, ',')) {
+  for (const auto& part : Split(text, ',')) {
     const auto dash = part.find('-', 1);
     auto a = ParseInt(dash == std::string::npos ? part : part.substr(0, dash));
     auto b = dash == std::string::npos ? a : ParseInt(part.substr(dash + 1));
     if (!a || !b || *b < *a || *b - *a > 10000) {
-      std::cerr << "error: --seeds: '" << part << "' is not an integer or a range A-B\n";
-      return kExitUsage;
+      std::cerr << "error: --" << flag << ": '" << part << "' is not an integer or a range A-B\n";
+      return std::nullopt;
     }
     for (long long v = *a; v <= *b; ++v) seeds.push_back(v);
   }
+  return seeds;
+}
+
+// Per-frame features and labels of seeded synthetic matches.
+struct LabelledMatch {
+  events::SyntheticMatch match;
+  events::FrameFeatures features;
+  std::vector<std::vector<int>> labels;
+};
+
+Result<LabelledMatch> LabelMatch(long long seed, double minutes) {
+  events::SyntheticMatchOptions so;
+  so.seed = static_cast<std::uint64_t>(seed);
+  so.minutes = minutes;
+  TL_ASSIGN_OR_RETURN(auto match, events::GenerateSyntheticMatch(so));
+  LabelledMatch m{std::move(match), {}, {}};
+  m.features = events::ComputeFrameFeatures(m.match.tracking);
+  m.labels = events::FrameLabels(m.match.tracking, m.features, m.match.events);
+  return m;
+}
+
+// Thresholds of the learned engine, chosen on validation matches: for each
+// class on its own (the others at 0.5), the threshold of a grid that gives
+// the best F1 of that class's events (tolerance 1 s).
+Result<events::LearnedDecodeOptions> ChooseThresholds(const events::LearnedEventModel& model,
+                                                      const std::vector<LabelledMatch>& valid,
+                                                      OrderedJson* report) {
+  std::vector<std::vector<std::vector<std::vector<float>>>> probs;
+  for (const auto& m : valid) probs.push_back(model.Probabilities(m.features));
+  events::LearnedDecodeOptions best = events::DefaultLearnedDecode();
+  for (int h = 0; h < events::kNumLearnedHeads; ++h) {
+    const auto& classes = events::LearnedClasses(static_cast<events::LearnedHead>(h));
+    for (size_t c = 1; c <= classes.size(); ++c) {
+      const std::string type(events::ToString(classes[c - 1]));
+      double best_f1 = -1;
+      std::vector<double> plateau;
+      for (double t = 0.2; t <= 0.901; t += 0.05) {
+        events::LearnedDecodeOptions d = events::DefaultLearnedDecode();
+        d.thresholds[static_cast<size_t>(h)][c] = t;
+        int gt = 0, pred = 0, tp = 0;
+        for (size_t k = 0; k < valid.size(); ++k) {
+          TL_ASSIGN_OR_RETURN(auto ev, events::DecodeLearnedEvents(valid[k].match.tracking,
+                                                                   valid[k].features, probs[k], d));
+          std::vector<ScoredEvent> g, p;
+          for (const auto& e : valid[k].match.events)
+            if (events::ToString(e.type) == type) g.push_back({type, e.start_s});
+          for (const auto& e : ev)
+            if (events::ToString(e.type) == type) p.push_back({type, e.start_s});
+          EventEvalOptions eo;
+          eo.types = {type};
+          TL_ASSIGN_OR_RETURN(auto r, EvaluateEvents(g, p, eo));
+          gt += r.types[type].gt;
+          pred += r.types[type].pred;
+          tp += r.types[type].tp;
+        }
+        const double f1 = gt + pred > 0 ? 2.0 * tp / (gt + pred) : 0;
+        if (f1 > best_f1 + 1e-9) {
+          best_f1 = f1;
+          plateau.clear();
+        }
+        if (f1 > best_f1 - 1e-9) plateau.push_back(t);
+      }
+      // The middle of the thresholds that reach the best F1.
+      const double best_t = plateau[plateau.size() / 2];
+      best.thresholds[static_cast<size_t>(h)][c] = best_t;
+      if (report) (*report)[type] = {{"threshold", best_t}, {"validation_f1", best_f1}};
+    }
+  }
+  return best;
+}
+
+int RunEventsTrainLearned(const std::string& out, const std::string& seeds_text,
+                          const std::string& valid_text, double minutes,
+                          const events::LearnedTrainingOptions& options) {
+  auto seeds = ParseSeeds("seeds", seeds_text);
+  auto valid_seeds = ParseSeeds("valid-seeds", valid_text);
+  if (!seeds || !valid_seeds) return kExitUsage;
+  for (long long v : *valid_seeds) {
+    if (std::find(seeds->begin(), seeds->end(), v) != seeds->end()) {
+      std::cerr << "error: --valid-seeds: seed " << v << " is also a training seed\n";
+      return kExitUsage;
+    }
+  }
+  std::vector<events::FrameFeatures> features;
+  std::vector<std::vector<std::vector<int>>> labels;
+  for (long long seed : *seeds) {
+    auto m = LabelMatch(seed, minutes);
+    if (!m) return ReportError(m.error());
+    features.push_back(std::move(m->features));
+    labels.push_back(std::move(m->labels));
+  }
+  events::LearnedTrainingSummary summary;
+  auto model = events::LearnedEventModel::Train(features, labels, options, &summary);
+  if (!model) return ReportError(model.error());
+  features.clear();
+  std::vector<LabelledMatch> valid;
+  for (long long seed : *valid_seeds) {
+    auto m = LabelMatch(seed, minutes);
+    if (!m) return ReportError(m.error());
+    valid.push_back(std::move(*m));
+  }
+  OrderedJson chosen = OrderedJson::object();
+  if (!valid.empty()) {
+    auto decode = ChooseThresholds(**model, valid, &chosen);
+    if (!decode) return ReportError(decode.error());
+    (*model)->set_decode(*decode);
+  }
+  OrderedJson card;
+  card["training_data"] =
+      fmt::format("touchline synth match, seeds {}, {} min each", seeds_text, minutes);
+  card["validation_data"] = valid.empty()
+                                ? std::string("none (thresholds 0.5)")
+                                : fmt::format(
+                                      "touchline synth match, seeds {}, {} min each: thresholds "
+                                      "chosen per class for the best F1 (tolerance 1 s)",
+                                      valid_text, minutes);
+  card["rows"] = summary.rows;
+  card["class_counts"] = summary.class_counts;
+  card["class_priors"] = summary.priors;
+  card["negative_stride"] = options.negative_stride;
+  card["trees"] = options.trees;
+  card["max_depth"] = options.max_depth;
+  card["seed"] = options.seed;
+  card["validation"] = chosen;
+  card["intended_use"] =
+      "`touchline events --engine learned` on provider-like tracking (players and ball in "
+      "pitch metres at about 25 Hz); trained on synthetic matches only (no tracking noise), "
+      "so check it on real labelled tracking before trusting it";
+  if (auto s = (*model)->Save(out, card); !s) return ReportError(s.error());
+  std::cout << card.dump(2) << "\n";
+  return kExitOk;
+}
+
+int RunEventsTrain(const std::vector<std::string>& args) {
+  std::string seeds_text = "1-20", valid_text = "21-24", out, engine = "hybrid";
+  double minutes = 15;
+  events::KickTrainingOptions options;
+  events::LearnedTrainingOptions learned;
+  FlagParser parser(
+      "touchline events train --out MODEL.yml [--engine hybrid|learned] [--seeds 1-20] "
+      "[--valid-seeds 21-24] [--minutes 15] [--trees N] [--max-depth D]",
+      "Trains a learned event model on seeded synthetic matches and writes it with "
+      "MODEL.card.json (doc/events.md): --engine hybrid (default), the hybrid's shot "
+      "classifier at kicks; --engine learned, the standalone learned engine (per-frame "
+      "sliding-window features, two random forests, thresholds chosen on --valid-seeds).");
+  parser.AddString("out", &out, "model file to write (OpenCV YAML)", true);
+  parser.AddString("engine", &engine, "hybrid (default) or learned");
+  parser.AddString(
+      "seeds", &seeds_text,
+      "synthetic match seeds: a list and/or ranges, e.g. 1-20 or 1,4,9 (default 1-20)");
+  parser.AddString("valid-seeds", &valid_text,
+                   "learned: seeds of the matches the thresholds are chosen on (default 21-24); "
+                   "must not overlap --seeds");
+  parser.AddDouble("minutes", &minutes, "minutes per synthetic match (default 15)");
+  int trees = 0, depth = 0;
+  parser.AddInt("trees", &trees, "forest size (default 100 hybrid, 60 learned)");
+  parser.AddInt("max-depth", &depth, "tree depth (default 8 hybrid, 12 learned)");
+  double shot_probability = events::SyntheticMatchOptions{}.shot_probability_in_range;
+  parser.AddDouble("shot-probability", &shot_probability,
+                   "hybrid: generator's chance that a kick within 28 m of goal is a shot "
+                   "(default 0.35)");
+  int exit_code = kExitOk;
+  if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;
+  if (engine == "learned") {
+    if (trees > 0) learned.trees = trees;
+    if (depth > 0) learned.max_depth = depth;
+    return RunEventsTrainLearned(out, seeds_text, valid_text, minutes, learned);
+  }
+  if (engine != "hybrid") {
+    std::cerr << "error: --engine: expected hybrid or learned, got '" << engine << "'\n";
+    return kExitUsage;
+  }
+  if (trees > 0) options.trees = trees;
+  if (depth > 0) options.max_depth = depth;
+  auto seeds = ParseSeeds("seeds", seeds_text);
+  if (!seeds) return kExitUsage;
   std::vector<events::KickFeatures> kicks;
   std::vector<int> labels;
-  for (long long seed : seeds) {
+  for (long long seed : *seeds) {
     events::SyntheticMatchOptions so;
     so.seed = static_cast<std::uint64_t>(seed);
     so.minutes = minutes;
@@ -108,8 +265,9 @@ int RunEvents(const std::vector<std::string>& args) {
   events::RuleEngineOptions options;
   FlagParser parser(
       "touchline events --tracking FILE [--metadata FILE] [--format F] [--out events.json] "
-      "[--csv events.csv] [--engine rules|hybrid --model M] [--json]\n"
-      "       touchline events train --out MODEL.yml [--seeds S,...] [--minutes M]",
+      "[--csv events.csv] [--engine rules|hybrid|learned --model M] [--json]\n"
+      "       touchline events train --out MODEL.yml [--engine hybrid|learned] [--seeds S,...] "
+      "[--minutes M]",
       "Detects football events (passes, carries, possession changes, shots, goals, balls out, "
       "restarts) from tracking data with the rule engine (doc/events.md) and writes "
       "events.json and events.csv (doc/formats.md).");
@@ -124,14 +282,22 @@ int RunEvents(const std::vector<std::string>& args) {
   parser.AddString("csv", &csv, "events.csv to write (default: beside --out)");
   parser.AddBool("json", &json, "print a JSON summary (counts per type) to stdout");
   parser.AddString("engine", &engine,
-                   "rules (default) or hybrid (rules plus the learned shot classifier)");
-  parser.AddString("model", &model_path, "hybrid: model of `touchline events train`");
+                   "rules (default), hybrid (rules plus the learned shot classifier) or "
+                   "learned (the standalone learned engine)");
+  std::string frames_csv;
+  parser.AddString("frames-csv", &frames_csv,
+                   "learned: also write each frame's features and class probabilities here");
+  parser.AddString("model", &model_path,
+                   "hybrid / learned: model of `touchline events train [--engine learned]`");
   parser.AddDouble("control-radius-m", &options.control_radius_m,
                    "ball within this of a player = control (default 1.5)");
   parser.AddDouble("shot-min-speed-mps", &options.shot_min_speed_mps,
                    "smoothed ball speed of a shot (default 12)");
   parser.AddDouble("shot-max-distance-m", &options.shot_max_distance_m,
                    "largest distance from the goal of a shot (default 30)");
+  parser.AddDouble("goal-mouth-margin-m", &options.goal_mouth_margin_m,
+                   "a shot's path crosses the goal line within the posts widened by this "
+                   "(default 4)");
   parser.AddDouble("min-confidence", &options.min_confidence,
                    "drop events below this confidence (default 0)");
   int exit_code = kExitOk;
@@ -150,20 +316,56 @@ int RunEvents(const std::vector<std::string>& args) {
   auto data = io::ReadTrackingForEvents(tracking, meta, fmt_opt);
   if (!data) return ReportError(data.error());
   std::unique_ptr<events::ForestKickClassifier> model;
+  std::unique_ptr<events::LearnedEventModel> learned;
+  if (engine != "rules" && engine != "hybrid" && engine != "learned") {
+    std::cerr << "error: --engine: expected rules, hybrid or learned, got '" << engine << "'\n";
+    return kExitUsage;
+  }
+  if (engine != "rules" && model_path.empty()) {
+    std::cerr << "error: --engine " << engine << " needs --model (touchline events train"
+              << (engine == "learned" ? " --engine learned" : "") << ")\n";
+    return kExitUsage;
+  }
   if (engine == "hybrid") {
-    if (model_path.empty()) {
-      std::cerr << "error: --engine hybrid needs --model (touchline events train)\n";
-      return kExitUsage;
-    }
     auto loaded = events::ForestKickClassifier::Load(model_path);
     if (!loaded) return ReportError(loaded.error());
     model = std::move(*loaded);
-  } else if (engine != "rules") {
-    std::cerr << "error: --engine: expected rules or hybrid, got '" << engine << "'\n";
-    return kExitUsage;
+  } else if (engine == "learned") {
+    auto loaded = events::LearnedEventModel::Load(model_path);
+    if (!loaded) return ReportError(loaded.error());
+    learned = std::move(*loaded);
   }
+  // The rules also give the state spans (ball in play, possession) and the
+  // counts; the learned engine replaces their events.
   auto summary = events::DetectEventsByRules(*data, options, model.get());
   if (!summary) return ReportError(summary.error());
+  if (learned) {
+    const events::FrameFeatures features = events::ComputeFrameFeatures(*data);
+    const auto probs = learned->Probabilities(features);
+    if (!frames_csv.empty()) {
+      // Per frame: the features and every class's probability (for looking
+      // at what the engine saw).
+      std::string text = "frame,time_s";
+      for (const auto& n : events::FrameFeatureNames()) text += "," + n;
+      for (int h = 0; h < events::kNumLearnedHeads; ++h)
+        for (auto t : events::LearnedClasses(static_cast<events::LearnedHead>(h)))
+          text += fmt::format(",p_{}", events::ToString(t));
+      text += "\n";
+      for (size_t r = 0; r < features.frames.size(); ++r) {
+        const auto& f = data->frames[features.frames[r]];
+        text += fmt::format("{},{:.3f}", f.frame, f.time_s);
+        for (float v : features.rows[r]) text += fmt::format(",{:.3f}", v);
+        for (int h = 0; h < events::kNumLearnedHeads; ++h)
+          for (size_t c = 1; c < probs[static_cast<size_t>(h)][r].size(); ++c)
+            text += fmt::format(",{:.3f}", probs[static_cast<size_t>(h)][r][c]);
+        text += "\n";
+      }
+      if (auto s = WriteFileAtomic(frames_csv, text); !s) return ReportError(s.error());
+    }
+    auto ev = events::DecodeLearnedEvents(*data, features, probs, learned->decode());
+    if (!ev) return ReportError(ev.error());
+    summary->events = std::move(*ev);
+  }
   const fs::path out_path = out;
   const fs::path csv_path = csv.empty() ? out_path.parent_path() / "events.csv" : fs::path(csv);
   if (auto s = WriteFileAtomic(out_path,

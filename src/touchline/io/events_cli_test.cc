@@ -88,9 +88,8 @@ TEST(EventsCli, SynthMatchRoundTrip) {
   ASSERT_TRUE(j) << r.out;
   EXPECT_GE((*j)["types"]["pass"]["f1"].get<double>(), 0.9);
   // The hybrid: a shot model trained on two short synthetic matches.
-  r = RunTouchline(
-      "events train --seeds 21 --minutes 2 --shot-probability 0.9 --trees 10 --out " +
-      (tmp / "model" / "shots.yml").string());
+  r = RunTouchline("events train --seeds 21 --minutes 2 --shot-probability 0.9 --trees 10 --out " +
+                   (tmp / "model" / "shots.yml").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto card = ReadJsonFile(tmp / "model" / "shots.yml.card.json");
   ASSERT_TRUE(card) << r.out;
@@ -108,6 +107,52 @@ TEST(EventsCli, SynthMatchRoundTrip) {
   r = RunTouchline("synth match --minutes 0 --out " + tmp.string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("minutes"), std::string::npos) << r.err;
+}
+
+// Figures of a run of `eval events` on the Game 3 excerpt (start frame <=
+// 2100, tolerance 1 s) for events.json at `pred`.
+Json ScoreGame3(const std::filesystem::path& pred) {
+  const auto gt =
+      testing::RequireData("metrica-events/data/Sample_Game_3/Sample_Game_3_events.json");
+  auto r = RunTouchline("eval events --gt " + gt.string() + " --gt-format metrica-json --pred " +
+                        pred.string() + " --tolerance-s 1 --to-s 84 --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  auto j = ParseJson(r.out);
+  EXPECT_TRUE(j) << r.out;
+  return j ? *j : Json();
+}
+
+// The standalone learned engine with the committed model (trained on
+// synthetic matches only, models/events/learned.yml.gz.card.json) on the
+// real Metrica excerpt it never saw: the figures of bench/RESULTS.md are
+// the floors.
+TEST(EventsCli, LearnedEngineOnGame3) {
+  const auto dir = testing::RequireData("metrica-tracking-game3-excerpt");
+  const std::filesystem::path model =
+      std::filesystem::path(TOUCHLINE_SOURCE_DIR) / "models/events/learned.yml.gz";
+  const auto tmp = testing::TempDir();
+  auto r =
+      RunTouchline("events --tracking " + (dir / "tracking.txt").string() + " --out " +
+                   (tmp / "learned.json").string() + " --engine learned --model " + model.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto events = events::ReadEventsJson(tmp / "learned.json");
+  ASSERT_TRUE(events) << events.error().ToString();
+  for (const auto& e : *events) EXPECT_EQ(e.source, events::EventSource::kLearned);
+  const Json j = ScoreGame3(tmp / "learned.json");
+  EXPECT_GE(j["types"]["PASS"]["f1"].get<double>(), 0.87);
+  EXPECT_GE(j["types"]["CARRY"]["f1"].get<double>(), 0.91);
+  EXPECT_GE(j["types"]["SET PIECE"]["f1"].get<double>(), 1.0);
+  r = RunTouchline("events --tracking " + (dir / "tracking.txt").string() + " --engine learned");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--model"), std::string::npos) << r.err;
+  r = RunTouchline("events --tracking " + (dir / "tracking.txt").string() +
+                   " --engine learned --model " + (tmp / "learned.json").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("learned.json"), std::string::npos) << r.err;
+  r = RunTouchline("events train --engine learned --seeds 1-2 --valid-seeds 2 --out " +
+                   (tmp / "m.yml").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--valid-seeds"), std::string::npos) << r.err;
 }
 
 TEST(EventsCli, InvalidInput) {
