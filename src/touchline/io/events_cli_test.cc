@@ -87,8 +87,8 @@ TEST(EventsCli, SynthMatchRoundTrip) {
   auto j = ParseJson(r.out);
   ASSERT_TRUE(j) << r.out;
   EXPECT_GE((*j)["types"]["pass"]["f1"].get<double>(), 0.9);
-  // The hybrid: a shot model trained on two short synthetic matches.
-  r = RunTouchline("events train --seeds 21 --minutes 2 --shot-probability 0.9 --trees 10 --out " +
+  // The hybrid: a shot model trained on a short synthetic match with shots.
+  r = RunTouchline("events train --seeds 22 --minutes 2 --shot-probability 0.9 --trees 10 --out " +
                    (tmp / "model" / "shots.yml").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto card = ReadJsonFile(tmp / "model" / "shots.yml.card.json");
