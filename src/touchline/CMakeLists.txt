@@ -17,5 +17,10 @@ foreach(module IN LISTS TOUCHLINE_MODULES)
   endif()
 endforeach()
 
+# The layering above, enforced: a module including a module it does not
+# list in MODULES, or one above it, stops the configure (cmake/TouchlineLayering.cmake).
+include(${PROJECT_SOURCE_DIR}/cmake/TouchlineLayering.cmake)
+touchline_check_layering(${CMAKE_CURRENT_SOURCE_DIR})
+
 add_subdirectory(exe)
 set(TOUCHLINE_ALL_LIBS ${TOUCHLINE_ALL_LIBS} PARENT_SCOPE)

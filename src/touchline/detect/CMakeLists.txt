@@ -1,1 +1,1 @@
-touchline_add_module(NAME detect MODULES util math video geometry EXTERNAL ${OpenCV_LIBS})
+touchline_add_module(NAME detect MODULES util math video EXTERNAL ${OpenCV_LIBS})

@@ -1,1 +1,1 @@
-touchline_add_module(NAME events MODULES util math geometry EXTERNAL ${OpenCV_LIBS})
+touchline_add_module(NAME events MODULES util EXTERNAL ${OpenCV_LIBS})

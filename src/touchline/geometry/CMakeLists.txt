@@ -1,1 +1,1 @@
-touchline_add_module(NAME geometry MODULES util math EXTERNAL ${OpenCV_LIBS})
+touchline_add_module(NAME geometry MODULES util EXTERNAL ${OpenCV_LIBS})

@@ -1,1 +1,1 @@
-touchline_add_module(NAME pose MODULES util math video geometry calib detect team track EXTERNAL ${OpenCV_LIBS})
+touchline_add_module(NAME pose MODULES util math geometry detect track EXTERNAL ${OpenCV_LIBS})

@@ -1,1 +1,1 @@
-touchline_add_module(NAME render MODULES util math video geometry calib detect team track pose EXTERNAL ${OpenCV_LIBS})
+touchline_add_module(NAME render MODULES util math geometry detect pose EXTERNAL ${OpenCV_LIBS})

@@ -6,7 +6,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 touchline_add_module(NAME server
-  MODULES util math geometry track pose tagging metrics io render pipeline
+  MODULES util track pose tagging
   EXTERNAL PkgConfig::CPP_HTTPLIB Threads::Threads)
 # Where `touchline serve` finds the front end when --web is not given.
 target_compile_definitions(touchline_server PRIVATE

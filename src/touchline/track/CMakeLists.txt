@@ -1,1 +1,1 @@
-touchline_add_module(NAME track MODULES util math video geometry calib detect team EXTERNAL ${OpenCV_LIBS})
+touchline_add_module(NAME track MODULES util math video geometry detect EXTERNAL ${OpenCV_LIBS})
