@@ -50,8 +50,10 @@ Result<Frame> ReadOneFrame(const std::string& path, int frame_index) {
   std::optional<Frame> frame;
   for (int i = 0; i <= frame_index; ++i) {
     TL_ASSIGN_OR_RETURN(auto next, source->Next());
+    // The file is shorter than asked: a failed command (exit 1), not a bad
+    // command line.
     if (!next)
-      return InvalidArgument(
+      return NotFound(
           fmt::format("{}: --frame {} is past the end ({} frames)", path, frame_index, i));
     frame = std::move(*next);
   }

@@ -1,5 +1,9 @@
 #include "touchline/server/api_server.h"
 
+#include <sys/socket.h>
+
+#include <memory>
+
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -34,6 +38,7 @@ constexpr std::size_t kMediaChunkBytes = 256 * 1024;
 // exhaust httplib's default of 8 threads, stalling requests until a
 // keep-alive times out. Idle threads cost only their stacks.
 constexpr std::size_t kWorkerThreads = 64;
+constexpr int kListenBacklog = 256;
 
 std::string ContentTypeFor(const std::filesystem::path& path) {
   static const std::map<std::string, std::string> kTypes = {
@@ -352,6 +357,16 @@ Result<std::unique_ptr<ApiServer>> ApiServer::Create(const ServerOptions& option
     ServeFile(req, res, *path);
   });
 
+  // The packaged cpp-httplib listens with a backlog of 5 (compiled into
+  // libcpp-httplib.so): a room of analysts connecting at once on a loaded
+  // machine found the queue full and lost requests (concurrent_tagging_test).
+  // The socket options hook gives us the listening socket; listen() is
+  // called again after the bind with a backlog the kernel caps at somaxconn.
+  auto listen_fd = std::make_shared<int>(-1);
+  http.set_socket_options([listen_fd](socket_t sock) {
+    httplib::default_socket_options(sock);
+    *listen_fd = sock;
+  });
   const int port = options.port == 0 ? http.bind_to_any_port(options.bind_address)
                                      : (http.bind_to_port(options.bind_address, options.port)
                                             ? options.port
@@ -360,6 +375,7 @@ Result<std::unique_ptr<ApiServer>> ApiServer::Create(const ServerOptions& option
     return IoError(fmt::format("cannot listen on {}:{} (address in use or not local?)",
                                options.bind_address, options.port));
   }
+  if (*listen_fd >= 0) ::listen(*listen_fd, kListenBacklog);
   impl->port = port;
   return std::unique_ptr<ApiServer>(new ApiServer(std::move(impl)));
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include <chrono>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -29,7 +30,26 @@ std::unique_ptr<httplib::Client> Client(int port) {
   auto client = std::make_unique<httplib::Client>("127.0.0.1", port);
   client->set_keep_alive(true);
   client->set_read_timeout(60, 0);
+  client->set_connection_timeout(30, 0);
   return client;
+}
+
+// Sends a request, again when the connection could not be made (the
+// request never reached the server, so a retry cannot duplicate it): the
+// packaged cpp-httplib listens with a backlog of 5, and 22 clients connecting
+// at once on a loaded 2-core machine can find it full, as a browser would
+// and then retry. Any other failure is returned as it is.
+template <typename Send>
+httplib::Result WithConnectRetry(Send send) {
+  for (int attempt = 0;; ++attempt) {
+    httplib::Result res = send();
+    if (res || res.error() != httplib::Error::Connection || attempt >= 20) return res;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50 * (attempt + 1)));
+  }
+}
+
+std::string NoAnswer(const httplib::Result& res) {
+  return "no answer (" + httplib::to_string(res.error()) + ")";
 }
 
 TEST(ConcurrentTagging, TwentyAnalystsLoseNothing) {
@@ -82,10 +102,12 @@ TEST(ConcurrentTagging, TwentyAnalystsLoseNothing) {
                   {"start_ms", 100 * i},
                   {"players", Json::array({"A" + std::to_string(a)})},
                   {"notes", notes}};
-        auto res = client->Post("/api/matches/1/tags", Auth(), body.dump(), "application/json");
+        auto res = WithConnectRetry([&] {
+          return client->Post("/api/matches/1/tags", Auth(), body.dump(), "application/json");
+        });
         if (!res || res->status != 201) {
           fail("POST " + notes + ": " +
-               (res ? std::to_string(res->status) + res->body : "no answer"));
+               (res ? std::to_string(res->status) + res->body : NoAnswer(res)));
           continue;
         }
         const Json tag = Json::parse(res->body);
@@ -95,10 +117,12 @@ TEST(ConcurrentTagging, TwentyAnalystsLoseNothing) {
           Json patch{{"analyst", name},
                      {"revision", tag.at("revision")},
                      {"qualifiers", {{"outcome", "complete"}}}};
-          auto p = client->Patch("/api/tags/" + std::to_string(id), Auth(), patch.dump(),
+          auto p = WithConnectRetry([&] {
+            return client->Patch("/api/tags/" + std::to_string(id), Auth(), patch.dump(),
                                  "application/json");
+          });
           if (!p || p->status != 200) {
-            fail("PATCH " + notes + ": " + (p ? std::to_string(p->status) + p->body : "no answer"));
+            fail("PATCH " + notes + ": " + (p ? std::to_string(p->status) + p->body : NoAnswer(p)));
           } else {
             patched[a].push_back(id);
           }
@@ -115,10 +139,10 @@ TEST(ConcurrentTagging, TwentyAnalystsLoseNothing) {
         const size_t last = std::min(first + 65'535, video.size() - 1);
         httplib::Headers headers = Auth();
         headers.emplace("Range", "bytes=" + std::to_string(first) + "-" + std::to_string(last));
-        auto res = client->Get("/media/match.mp4", headers);
+        auto res = WithConnectRetry([&] { return client->Get("/media/match.mp4", headers); });
         if (!res || res->status != 206) {
           fail("range " + std::to_string(first) + ": " +
-               (res ? std::to_string(res->status) : "no answer"));
+               (res ? std::to_string(res->status) : NoAnswer(res)));
         } else if (res->body != video.substr(first, last - first + 1)) {
           fail("range " + std::to_string(first) + ": bytes differ from the file");
         }
