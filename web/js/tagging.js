@@ -287,6 +287,8 @@ export class TaggingPanel {
           input.placeholder = 'player label';
           input.setAttribute('list', 'roster');
           this.renderRoster();
+          // Labels other analysts added since are offered too.
+          input.addEventListener('focus', () => this.renderRoster());
         }
       }
       input.dataset.qualifier = name;

@@ -533,8 +533,14 @@ describe('coding a match', () => {
       // The labels already used in the match are offered for the qualifier.
       const input = page.locator('#qualifiers input[data-qualifier="player"]');
       assert.equal(await input.getAttribute('list'), 'roster');
-      const offered = await page.locator('#roster option').evaluateAll((os) => os.map((o) => o.value));
-      assert.ok(offered.includes('A10') && offered.includes('B3'), `${offered}`);
+      // The stored save and the page's own handling of its answer are two
+      // events: wait for the page to list both labels (it re-renders the list
+      // when the saved tag comes back and whenever the field is focused).
+      await input.focus();
+      await page.waitForFunction(() => {
+        const v = [...document.querySelectorAll('#roster option')].map((o) => o.value);
+        return v.includes('A10') && v.includes('B3');
+      });
       await input.fill('A10');
       await page.keyboard.press('Enter');
       const t = await waitFor(async () => { const x = await getTag(id); return x.qualifiers.player === 'A10' ? x : null; }, 'player saved');
