@@ -6,10 +6,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <random>
-
 #include <opencv2/imgproc.hpp>
 #include <pugixml.hpp>
+#include <random>
 
 #include "touchline/geometry/pitch_model.h"
 #include "touchline/util/csv.h"
@@ -41,7 +40,8 @@ std::vector<size_t> Subsample(size_t n, int max) {
     for (size_t i = 0; i < n; ++i) out.push_back(i);
     return out;
   }
-  for (int i = 0; i < max; ++i) out.push_back(static_cast<size_t>(i) * n / static_cast<size_t>(max));
+  for (int i = 0; i < max; ++i)
+    out.push_back(static_cast<size_t>(i) * n / static_cast<size_t>(max));
   return out;
 }
 
@@ -51,7 +51,8 @@ bool InImage(const cv::Point2d& p, cv::Size size) {
 
 double PolygonArea(const std::vector<cv::Point2f>& p) { return std::abs(cv::contourArea(p)); }
 
-std::optional<double> ConvexIou(const std::vector<cv::Point2f>& a, const std::vector<cv::Point2f>& b) {
+std::optional<double> ConvexIou(const std::vector<cv::Point2f>& a,
+                                const std::vector<cv::Point2f>& b) {
   const double area_a = PolygonArea(a);
   const double area_b = PolygonArea(b);
   if (!(area_a > 0) && !(area_b > 0)) return std::nullopt;
@@ -72,17 +73,20 @@ std::vector<cv::Point2f> ToFloat(const std::vector<cv::Point2d>& p) {
 
 // ----- pitch-keypoints -------------------------------------------------------
 
-Result<CalibrationEvalReport> EvaluatePitchKeypoints(const fs::path& dir, const CalibrationEvalOptions& o) {
+Result<CalibrationEvalReport> EvaluatePitchKeypoints(const fs::path& dir,
+                                                     const CalibrationEvalOptions& o) {
   const fs::path labels_dir = dir / o.split / "labels";
   if (!fs::is_directory(labels_dir)) {
-    return NotFound(fmt::format("pitch-keypoints dataset: no folder {} (split '{}')", labels_dir.string(), o.split));
+    return NotFound(fmt::format("pitch-keypoints dataset: no folder {} (split '{}')",
+                                labels_dir.string(), o.split));
   }
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(labels_dir)) {
     if (e.is_regular_file() && e.path().extension() == ".txt") files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
-  if (files.empty()) return NotFound(fmt::format("{}: no label files (*.txt)", labels_dir.string()));
+  if (files.empty())
+    return NotFound(fmt::format("{}: no label files (*.txt)", labels_dir.string()));
 
   CalibrationEvalReport r;
   r.layout = CalibrationDatasetLayout::kPitchKeypoints;
@@ -101,7 +105,8 @@ Result<CalibrationEvalReport> EvaluatePitchKeypoints(const fs::path& dir, const 
   for (size_t idx : picked) {
     progress.Update(++done);
     TL_ASSIGN_OR_RETURN(std::string text, ReadFileToString(files[idx]));
-    TL_ASSIGN_OR_RETURN(KeypointLabel label, ParseKeypointLabel(text, files[idx].string(), o.original_size_px));
+    TL_ASSIGN_OR_RETURN(KeypointLabel label,
+                        ParseKeypointLabel(text, files[idx].string(), o.original_size_px));
     if (static_cast<int>(label.points.size()) < o.min_points) {
       ++r.images_skipped;
       continue;
@@ -146,7 +151,8 @@ Result<CalibrationEvalReport> EvaluatePitchKeypoints(const fs::path& dir, const 
   std::vector<double> abs_dev;
   for (double v : in_sample) abs_dev.push_back(std::abs(v - in_dist.median));
   const double mad = abs_dev.empty() ? 0 : Percentile(abs_dev, 50);
-  const double threshold = std::max(o.flag_min_px, in_dist.median + o.flag_mad_factor * 1.4826 * mad);
+  const double threshold =
+      std::max(o.flag_min_px, in_dist.median + o.flag_mad_factor * 1.4826 * mad);
 
   std::vector<double> px_all, m_all, px_clean, m_clean;
   int clean_images = 0;
@@ -165,7 +171,8 @@ Result<CalibrationEvalReport> EvaluatePitchKeypoints(const fs::path& dir, const 
   r.points = static_cast<int>(px_all.size());
   r.reprojection_px = Summarise(px_all);
   r.pitch_error_m = Summarise(m_all);
-  r.extra["original_size"] = {{"width", o.original_size_px.width}, {"height", o.original_size_px.height}};
+  r.extra["original_size"] = {{"width", o.original_size_px.width},
+                              {"height", o.original_size_px.height}};
   r.extra["min_points"] = o.min_points;
   r.extra["loo_failed"] = loo_failed;
   r.extra["in_sample_px"] = DistJson(in_dist);
@@ -193,7 +200,8 @@ Result<fs::path> WorldCupCsv(const fs::path& dir, const std::string& split) {
                               (base / (split + "_homographies.csv")).string()));
 }
 
-Result<CalibrationEvalReport> EvaluateWorldCup(const fs::path& dir, const CalibrationEvalOptions& o) {
+Result<CalibrationEvalReport> EvaluateWorldCup(const fs::path& dir,
+                                               const CalibrationEvalOptions& o) {
   TL_ASSIGN_OR_RETURN(fs::path csv, WorldCupCsv(dir, o.split));
   TL_ASSIGN_OR_RETURN(auto gts, ReadWorldCupHomographies(csv));
   const PitchModel& model = DefaultPitchModel();
@@ -244,8 +252,10 @@ Result<CalibrationEvalReport> EvaluateWorldCup(const fs::path& dir, const Calibr
         if (!img || !InImage(*img, size)) continue;
         auto img_est = ProjectToImage(est->homography, {x, y});
         auto pitch_est = ProjectToPitch(est->homography, *img);
-        const double e_px = img_est ? cv::norm(*img_est - *img) : std::numeric_limits<double>::infinity();
-        const double e_m = pitch_est ? cv::norm(*pitch_est - cv::Point2d(x, y)) : std::numeric_limits<double>::infinity();
+        const double e_px =
+            img_est ? cv::norm(*img_est - *img) : std::numeric_limits<double>::infinity();
+        const double e_m = pitch_est ? cv::norm(*pitch_est - cv::Point2d(x, y))
+                                     : std::numeric_limits<double>::infinity();
         sum_px += e_px;
         sum_m += e_m;
         px_pool.push_back(e_px);
@@ -289,7 +299,8 @@ struct LooResult {
 Result<CalibrationEvalReport> EvaluateCvat(const fs::path& dir, const CalibrationEvalOptions& o) {
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.is_regular_file() && EndsWith(e.path().filename().string(), "_keypoints.xml")) files.push_back(e.path());
+    if (e.is_regular_file() && EndsWith(e.path().filename().string(), "_keypoints.xml"))
+      files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
   if (files.empty()) return NotFound(fmt::format("{}: no *_keypoints.xml files", dir.string()));
@@ -308,7 +319,8 @@ Result<CalibrationEvalReport> EvaluateCvat(const fs::path& dir, const Calibratio
     auto fit_d = Calibrate(cam.points, cam.image_size_px, {}, dist);
     if (!fit_h || !fit_d) {
       ++r.fits_failed;
-      LogWarning("{}: calibration failed: {}", f.string(), (!fit_h ? fit_h.error() : fit_d.error()).message);
+      LogWarning("{}: calibration failed: {}", f.string(),
+                 (!fit_h ? fit_h.error() : fit_d.error()).message);
       continue;
     }
     auto loo = [&](const CalibrateOptions& co) {
@@ -401,8 +413,10 @@ Result<CalibrationDatasetLayout> CalibrationDatasetLayoutFromString(std::string_
                  CalibrationDatasetLayout::kCvatPoints}) {
     if (text == ToString(l)) return l;
   }
-  return InvalidArgument(fmt::format(
-      "unknown calibration dataset layout '{}' (expected pitch-keypoints, worldcup2014 or cvat-points)", text));
+  return InvalidArgument(
+      fmt::format("unknown calibration dataset layout '{}' (expected pitch-keypoints, worldcup2014 "
+                  "or cvat-points)",
+                  text));
 }
 
 Status CalibrationEvalOptions::Validate() const {
@@ -411,10 +425,12 @@ Status CalibrationEvalOptions::Validate() const {
   if (original_size_px.width <= 0 || original_size_px.height <= 0) {
     return InvalidArgument("eval option 'original_size_px' must be positive");
   }
-  if (min_points < 5) return InvalidArgument("eval option 'min_points' must be >= 5 (4 to fit + 1 held out)");
+  if (min_points < 5)
+    return InvalidArgument("eval option 'min_points' must be >= 5 (4 to fit + 1 held out)");
   if (!(flag_mad_factor > 0)) return InvalidArgument("eval option 'flag_mad_factor' must be > 0");
   if (!(flag_min_px >= 0)) return InvalidArgument("eval option 'flag_min_px' must be >= 0");
-  if (!(noise_px >= 0) || !std::isfinite(noise_px)) return InvalidArgument("eval option 'noise_px' must be >= 0");
+  if (!(noise_px >= 0) || !std::isfinite(noise_px))
+    return InvalidArgument("eval option 'noise_px' must be >= 0");
   if (!(grid_spacing_m > 0)) return InvalidArgument("eval option 'grid_spacing_m' must be > 0");
   if (max_images < 0) return InvalidArgument("eval option 'max_images' must be >= 0");
   return OkStatus();
@@ -447,21 +463,25 @@ Distribution Summarise(std::vector<double> values) {
 }
 
 Result<CalibrationDatasetLayout> DetectCalibrationLayout(const fs::path& dir) {
-  if (!fs::is_directory(dir)) return NotFound(fmt::format("calibration dataset folder {} does not exist", dir.string()));
+  if (!fs::is_directory(dir))
+    return NotFound(fmt::format("calibration dataset folder {} does not exist", dir.string()));
   if (fs::is_directory(dir / "UoT_soccer")) return CalibrationDatasetLayout::kWorldCup2014;
   for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.is_directory() && fs::is_directory(e.path() / "labels")) return CalibrationDatasetLayout::kPitchKeypoints;
+    if (e.is_directory() && fs::is_directory(e.path() / "labels"))
+      return CalibrationDatasetLayout::kPitchKeypoints;
     if (e.is_regular_file() && EndsWith(e.path().filename().string(), "_keypoints.xml")) {
       return CalibrationDatasetLayout::kCvatPoints;
     }
   }
-  return NotFound(fmt::format(
-      "{}: not a calibration dataset (expected <split>/labels/*.txt, UoT_soccer/<split>_homographies.csv or "
-      "*_keypoints.xml)",
-      dir.string()));
+  return NotFound(
+      fmt::format("{}: not a calibration dataset (expected <split>/labels/*.txt, "
+                  "UoT_soccer/<split>_homographies.csv or "
+                  "*_keypoints.xml)",
+                  dir.string()));
 }
 
-Result<CalibrationEvalReport> EvaluateCalibration(const fs::path& dataset_dir, const CalibrationEvalOptions& options) {
+Result<CalibrationEvalReport> EvaluateCalibration(const fs::path& dataset_dir,
+                                                  const CalibrationEvalOptions& options) {
   TL_RETURN_IF_ERROR(options.Validate());
   TL_ASSIGN_OR_RETURN(CalibrationDatasetLayout layout, DetectCalibrationLayout(dataset_dir));
   Result<CalibrationEvalReport> r = NotFound("unreachable");
@@ -502,7 +522,8 @@ OrderedJson CalibrationEvalReportToJson(const CalibrationEvalReport& r) {
   return j;
 }
 
-Result<KeypointLabel> ParseKeypointLabel(std::string_view text, std::string_view source, cv::Size original_size_px) {
+Result<KeypointLabel> ParseKeypointLabel(std::string_view text, std::string_view source,
+                                         cv::Size original_size_px) {
   KeypointLabel out;
   out.image_name = fs::path(std::string(source)).stem().string();
   const auto lines = Split(text, '\n');
@@ -514,7 +535,8 @@ Result<KeypointLabel> ParseKeypointLabel(std::string_view text, std::string_view
     const std::string_view line = Trim(raw);
     if (line.empty()) continue;
     if (++objects > 1) {
-      return ParseError(fmt::format("{}:{}: more than one pitch object in the label", source, line_no));
+      return ParseError(
+          fmt::format("{}:{}: more than one pitch object in the label", source, line_no));
     }
     std::vector<double> v;
     for (const auto& tok : Split(line, ' ')) {
@@ -524,8 +546,8 @@ Result<KeypointLabel> ParseKeypointLabel(std::string_view text, std::string_view
       v.push_back(*d);
     }
     if (v.size() != 5 + 32 * 3) {
-      return ParseError(fmt::format("{}:{}: expected 101 values (class, box, 32 x (x y v)), got {}", source, line_no,
-                                    v.size()));
+      return ParseError(fmt::format("{}:{}: expected 101 values (class, box, 32 x (x y v)), got {}",
+                                    source, line_no, v.size()));
     }
     for (int k = 0; k < 32; ++k) {
       const double x = v[5 + 3 * k];
@@ -533,10 +555,12 @@ Result<KeypointLabel> ParseKeypointLabel(std::string_view text, std::string_view
       const double vis = v[7 + 3 * k];
       if (!(vis > 0)) continue;
       if (x < 0 || x > 1 || y < 0 || y > 1) {
-        return ParseError(fmt::format("{}:{}: keypoint {} at ({}, {}) is outside 0..1", source, line_no, k, x, y));
+        return ParseError(fmt::format("{}:{}: keypoint {} at ({}, {}) is outside 0..1", source,
+                                      line_no, k, x, y));
       }
       auto kp = FindDataset32Keypoint(model, k);
-      out.points.push_back({{x * original_size_px.width, y * original_size_px.height}, kp->position_m, kp->name});
+      out.points.push_back(
+          {{x * original_size_px.width, y * original_size_px.height}, kp->position_m, kp->name});
     }
   }
   if (objects == 0) return ParseError(fmt::format("{}: empty label file", source));
@@ -580,7 +604,9 @@ double IouWhole(const Homography& gt, const Homography& est, double length_m, do
   const double x1 = options.clip_to_pitch ? length_m : 2 * length_m;
   const double y0 = options.clip_to_pitch ? 0 : -width_m;
   const double y1 = options.clip_to_pitch ? width_m : 2 * width_m;
-  auto in_t = [&](const cv::Point2d& p) { return p.x >= 0 && p.x <= length_m && p.y >= 0 && p.y <= width_m; };
+  auto in_t = [&](const cv::Point2d& p) {
+    return p.x >= 0 && p.x <= length_m && p.y >= 0 && p.y <= width_m;
+  };
   long long inter = 0, uni = 0;
   for (double x = x0 + c / 2; x < x1; x += c) {
     for (double y = y0 + c / 2; y < y1; y += c) {
@@ -597,7 +623,8 @@ double IouWhole(const Homography& gt, const Homography& est, double length_m, do
   return uni > 0 ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0;
 }
 
-std::optional<double> IouWholeExact(const Homography& gt, const Homography& est, double length_m, double width_m) {
+std::optional<double> IouWholeExact(const Homography& gt, const Homography& est, double length_m,
+                                    double width_m) {
   const std::vector<cv::Point2d> t = {{0, 0}, {length_m, 0}, {length_m, width_m}, {0, width_m}};
   std::vector<cv::Point2d> m;
   for (const auto& c : t) {
@@ -612,8 +639,8 @@ std::optional<double> IouWholeExact(const Homography& gt, const Homography& est,
   return ConvexIou(ToFloat(t), mf);
 }
 
-std::optional<double> IouPart(const Homography& gt, const Homography& est, cv::Size image_size_px, double length_m,
-                              double width_m) {
+std::optional<double> IouPart(const Homography& gt, const Homography& est, cv::Size image_size_px,
+                              double length_m, double width_m) {
   ValidityOptions vo;
   vo.margin_m = 0;
   // Coarse enough to keep every pitch pixel of a broadcast frame (< 1 m/px
@@ -631,16 +658,19 @@ Result<CvatPoints> ReadCvatPoints(const fs::path& xml_path) {
   pugi::xml_document doc;
   const pugi::xml_parse_result ok = doc.load_buffer(text.data(), text.size());
   if (!ok) {
-    return ParseError(fmt::format("{}: malformed XML at byte {} ({})", xml_path.string(), ok.offset, ok.description()));
+    return ParseError(fmt::format("{}: malformed XML at byte {} ({})", xml_path.string(), ok.offset,
+                                  ok.description()));
   }
   const pugi::xml_node image = doc.child("annotations").child("image");
-  if (!image) return ParseError(fmt::format("{}: no <annotations><image> element", xml_path.string()));
+  if (!image)
+    return ParseError(fmt::format("{}: no <annotations><image> element", xml_path.string()));
   CvatPoints out;
   std::string stem = xml_path.stem().string();
   out.name = EndsWith(stem, "_keypoints") ? stem.substr(0, stem.size() - 10) : stem;
   out.image_size_px = {image.attribute("width").as_int(0), image.attribute("height").as_int(0)};
   if (out.image_size_px.width <= 0 || out.image_size_px.height <= 0) {
-    return ParseError(fmt::format("{}: <image> needs positive width and height", xml_path.string()));
+    return ParseError(
+        fmt::format("{}: <image> needs positive width and height", xml_path.string()));
   }
   std::map<std::string, int> count;
   std::vector<Correspondence> all;
@@ -650,7 +680,8 @@ Result<CvatPoints> ReadCvatPoints(const fs::path& xml_path) {
     const std::string label = p.attribute("label").as_string();
     std::string body(Trim(label));
     if (body.size() < 5 || body.front() != '(' || body.back() != ')') {
-      return ParseError(fmt::format("{}: label '{}' is not a pitch position '(x,y)'", where, label));
+      return ParseError(
+          fmt::format("{}: label '{}' is not a pitch position '(x,y)'", where, label));
     }
     const auto xy = Split(body.substr(1, body.size() - 2), ',');
     const auto pts = Split(p.attribute("points").as_string(), ',');
@@ -663,9 +694,12 @@ Result<CvatPoints> ReadCvatPoints(const fs::path& xml_path) {
       u = ParseDouble(pts[0]);
       v = ParseDouble(pts[1]);
     }
-    if (!x || !y) return ParseError(fmt::format("{}: label '{}' is not a pitch position '(x,y)'", where, label));
+    if (!x || !y)
+      return ParseError(
+          fmt::format("{}: label '{}' is not a pitch position '(x,y)'", where, label));
     if (!u || !v) {
-      return ParseError(fmt::format("{}: points='{}' is not one pixel 'u,v'", where, p.attribute("points").as_string()));
+      return ParseError(fmt::format("{}: points='{}' is not one pixel 'u,v'", where,
+                                    p.attribute("points").as_string()));
     }
     all.push_back({{*u, *v}, {*x, *y}, body});
     ++count[body];
@@ -673,11 +707,13 @@ Result<CvatPoints> ReadCvatPoints(const fs::path& xml_path) {
   for (const auto& c : all) {
     if (count[c.name] == 1) {
       out.points.push_back(c);
-    } else if (std::find(out.duplicates.begin(), out.duplicates.end(), c.name) == out.duplicates.end()) {
+    } else if (std::find(out.duplicates.begin(), out.duplicates.end(), c.name) ==
+               out.duplicates.end()) {
       out.duplicates.push_back(c.name);
     }
   }
-  if (out.points.empty()) return ParseError(fmt::format("{}: no <points> annotations", xml_path.string()));
+  if (out.points.empty())
+    return ParseError(fmt::format("{}: no <points> annotations", xml_path.string()));
   return out;
 }
 

@@ -1,13 +1,12 @@
 #include "touchline/metrics/calibration_eval.h"
 
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <fstream>
-#include <random>
-
-#include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
-
-#include <gtest/gtest.h>
+#include <random>
 
 #include "touchline/calib/calibration_file.h"
 #include "touchline/geometry/camera.h"
@@ -44,7 +43,8 @@ std::string LabelLine(const std::vector<std::tuple<int, double, double>>& visibl
 }
 
 TEST(KeypointLabel, NominalUndoesTheStretch) {
-  auto l = ParseKeypointLabel(LabelLine({{8, 0.25, 0.5}, {13, 0.5, 0.1}}), "dir/img_01.txt", {1920, 1080});
+  auto l = ParseKeypointLabel(LabelLine({{8, 0.25, 0.5}, {13, 0.5, 0.1}}), "dir/img_01.txt",
+                              {1920, 1080});
   ASSERT_TRUE(l) << l.error().ToString();
   EXPECT_EQ(l->image_name, "img_01");
   ASSERT_EQ(l->points.size(), 2u);
@@ -88,7 +88,8 @@ TEST(IouWhole, HandComputedTranslation) {
   ASSERT_TRUE(exact);
   EXPECT_NEAR(*exact, 103.0 / 107.0, 1e-6);
   EXPECT_NEAR(IouWhole(gt, *est, 105, 68, {.cell_m = 0.25}), 103.0 / 107.0, 2e-3);
-  EXPECT_NEAR(IouWhole(gt, *est, 105, 68, {.cell_m = 0.25, .clip_to_pitch = true}), 103.0 / 105.0, 2e-3);
+  EXPECT_NEAR(IouWhole(gt, *est, 105, 68, {.cell_m = 0.25, .clip_to_pitch = true}), 103.0 / 105.0,
+              2e-3);
   EXPECT_NEAR(IouWhole(gt, gt, 105, 68), 1.0, 1e-12);
   EXPECT_NEAR(*IouPart(gt, gt, {1280, 720}, 105, 68), 1.0, 1e-6);
 }
@@ -117,19 +118,23 @@ TEST(IouWhole, RandomRasterMatchesPolygon) {
 }
 
 TEST(WorldCupTemplate, GroundTruthOf16jpgPutsMarkingsOnTheImage) {
-  auto path = testing::RequireData("worldcup2014-homographies/UoT_soccer/train_val_homographies.csv");
+  auto path =
+      testing::RequireData("worldcup2014-homographies/UoT_soccer/train_val_homographies.csv");
   auto gts = ReadWorldCupHomographies(path);
   ASSERT_TRUE(gts) << gts.error().ToString();
   EXPECT_EQ(gts->size(), 209u);
-  const auto it = std::find_if(gts->begin(), gts->end(), [](const auto& g) { return g.image_name == "16.jpg"; });
+  const auto it = std::find_if(gts->begin(), gts->end(),
+                               [](const auto& g) { return g.image_name == "16.jpg"; });
   ASSERT_NE(it, gts->end());
-  auto h = Homography::FromImageFromPitch(it->image_from_template * PitchFromWorldCupTemplate().inv());
+  auto h =
+      Homography::FromImageFromPitch(it->image_from_template * PitchFromWorldCupTemplate().inv());
   ASSERT_TRUE(h);
   // 16.jpg shows the right penalty area; pixel positions read off the
   // frame by hand (goal-area near corner, penalty-area near corner on the
   // right edge), within a few pixels.
-  auto ga = ProjectToImage(*h, *FindKeypoint(DefaultPitchModel(), "right_goal_area_near_corner").transform(
-                                   [](const PitchKeypoint& k) { return k.position_m; }));
+  auto ga =
+      ProjectToImage(*h, *FindKeypoint(DefaultPitchModel(), "right_goal_area_near_corner")
+                              .transform([](const PitchKeypoint& k) { return k.position_m; }));
   auto pa = ProjectToImage(*h, {88.5, 54.16});
   ASSERT_TRUE(ga && pa);
   EXPECT_NEAR(ga->x, 1148, 6);
@@ -138,8 +143,8 @@ TEST(WorldCupTemplate, GroundTruthOf16jpgPutsMarkingsOnTheImage) {
   EXPECT_NEAR(pa->y, 533, 6);
   auto cam = CameraFromHomography(*h, {1280, 720});
   ASSERT_TRUE(cam) << cam.error().ToString();
-  EXPECT_GT(-cam->Position()[2], 5);   // A stand camera, metres above the pitch,
-  EXPECT_GT(cam->Position()[1], 68);   // on the near side.
+  EXPECT_GT(-cam->Position()[2], 5);  // A stand camera, metres above the pitch,
+  EXPECT_GT(cam->Position()[1], 68);  // on the near side.
 }
 
 TEST(WorldCupTemplate, InvalidCsv) {
@@ -148,8 +153,8 @@ TEST(WorldCupTemplate, InvalidCsv) {
   auto r = ReadWorldCupHomographies(dir / "a.csv");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("h12"), std::string::npos);
-  ASSERT_TRUE(WriteFileAtomic(dir / "b.csv",
-                              "image_name,h11,h12,h13,h21,h22,h23,h31,h32,h33\n1.jpg,1,0,0,0,1,0,0,0,x\n"));
+  ASSERT_TRUE(WriteFileAtomic(
+      dir / "b.csv", "image_name,h11,h12,h13,h21,h22,h23,h31,h32,h33\n1.jpg,1,0,0,0,1,0,0,0,x\n"));
   r = ReadWorldCupHomographies(dir / "b.csv");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("b.csv:2"), std::string::npos);
@@ -250,15 +255,17 @@ TEST(ReadCvatPoints, InvalidInput) {
   auto r = ReadCvatPoints(dir / "a_keypoints.xml");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("malformed XML"), std::string::npos);
-  ASSERT_TRUE(WriteFileAtomic(dir / "b_keypoints.xml",
-                              "<annotations><image width='10' height='10'><points label='goal' points='1,2'/>"
-                              "</image></annotations>"));
+  ASSERT_TRUE(WriteFileAtomic(
+      dir / "b_keypoints.xml",
+      "<annotations><image width='10' height='10'><points label='goal' points='1,2'/>"
+      "</image></annotations>"));
   r = ReadCvatPoints(dir / "b_keypoints.xml");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("label 'goal'"), std::string::npos);
-  ASSERT_TRUE(WriteFileAtomic(dir / "c_keypoints.xml",
-                              "<annotations><image width='10' height='10'><points label='(1,2)' points='1,2;3,4'/>"
-                              "</image></annotations>"));
+  ASSERT_TRUE(WriteFileAtomic(
+      dir / "c_keypoints.xml",
+      "<annotations><image width='10' height='10'><points label='(1,2)' points='1,2;3,4'/>"
+      "</image></annotations>"));
   r = ReadCvatPoints(dir / "c_keypoints.xml");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("not one pixel"), std::string::npos);
@@ -293,15 +300,17 @@ TEST(CalibrationCommands, CalibrateDrawAndEval) {
   OrderedJson points;
   points["image_size"] = {{"width", 1280}, {"height", 720}};
   points["points"] = OrderedJson::array();
-  for (const char* name : {"centre_spot", "halfway_far", "halfway_near", "right_penalty_area_far_corner",
-                           "right_penalty_area_near_corner", "right_penalty_spot", "centre_circle_right"}) {
+  for (const char* name :
+       {"centre_spot", "halfway_far", "halfway_near", "right_penalty_area_far_corner",
+        "right_penalty_area_near_corner", "right_penalty_spot", "centre_circle_right"}) {
     const auto k = FindKeypoint(DefaultPitchModel(), name);
     auto px = ProjectPoint(*cam, {k->position_m.x, k->position_m.y, 0});
     ASSERT_TRUE(px) << name;
     points["points"].push_back({{"image_px", {px->x, px->y}}, {"keypoint", name}});
   }
   ASSERT_TRUE(WriteFileAtomic(dir / "points.json", points.dump()));
-  auto run = testing::RunTouchline(fmt::format("calibrate --points {} --out {} --json", (dir / "points.json").string(),
+  auto run = testing::RunTouchline(fmt::format("calibrate --points {} --out {} --json",
+                                               (dir / "points.json").string(),
                                                (dir / "calib.json").string()));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   auto summary = ParseJson(run.out);
@@ -316,32 +325,37 @@ TEST(CalibrationCommands, CalibrateDrawAndEval) {
   std::vector<uchar> png;
   ASSERT_TRUE(cv::imencode(".png", frame, png));
   ASSERT_TRUE(WriteFileAtomic(dir / "frame.png", std::string(png.begin(), png.end())));
-  run = testing::RunTouchline(fmt::format("draw pitch --image {} --calib {} --out {}", (dir / "frame.png").string(),
-                                          (dir / "calib.json").string(), (dir / "overlay.png").string()));
+  run = testing::RunTouchline(
+      fmt::format("draw pitch --image {} --calib {} --out {}", (dir / "frame.png").string(),
+                  (dir / "calib.json").string(), (dir / "overlay.png").string()));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "overlay.png"));
 
   // Errors: missing file (1), bad flag value (2), malformed points file (1).
-  run = testing::RunTouchline(fmt::format("calibrate --points {} --out {}", (dir / "nope.json").string(),
-                                          (dir / "c.json").string()));
+  run = testing::RunTouchline(fmt::format("calibrate --points {} --out {}",
+                                          (dir / "nope.json").string(), (dir / "c.json").string()));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.err.find("nope.json"), std::string::npos);
-  run = testing::RunTouchline(fmt::format("calibrate --points {} --out {} --method lmeds",
-                                          (dir / "points.json").string(), (dir / "c.json").string()));
+  run =
+      testing::RunTouchline(fmt::format("calibrate --points {} --out {} --method lmeds",
+                                        (dir / "points.json").string(), (dir / "c.json").string()));
   EXPECT_EQ(run.exit_code, 2);
-  ASSERT_TRUE(WriteFileAtomic(dir / "bad.json", "{\"points\": [ {\"image_px\": [1, 2], \"keypoint\": \"nowhere\"} ]}"));
+  ASSERT_TRUE(WriteFileAtomic(
+      dir / "bad.json", "{\"points\": [ {\"image_px\": [1, 2], \"keypoint\": \"nowhere\"} ]}"));
   run = testing::RunTouchline(fmt::format("calibrate --points {} --out {} --image-size 1280x720",
                                           (dir / "bad.json").string(), (dir / "c.json").string()));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.err.find("unknown keypoint 'nowhere'"), std::string::npos);
 
-  run = testing::RunTouchline(fmt::format("eval calibration --dataset {} --split test --noise-px 1 --seed 3 "
-                                          "--max-images 10 --json",
-                                          testing::RequireData("worldcup2014-homographies").string()));
+  run = testing::RunTouchline(
+      fmt::format("eval calibration --dataset {} --split test --noise-px 1 --seed 3 "
+                  "--max-images 10 --json",
+                  testing::RequireData("worldcup2014-homographies").string()));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   auto report = ParseJson(run.out);
   ASSERT_TRUE(report) << run.out;
-  for (const char* key : {"images", "points", "reprojection_px", "pitch_error_m", "iou_whole", "flagged"}) {
+  for (const char* key :
+       {"images", "points", "reprojection_px", "pitch_error_m", "iou_whole", "flagged"}) {
     EXPECT_TRUE(report->contains(key)) << key;
   }
   EXPECT_EQ((*report)["images"].get<int>(), 10);

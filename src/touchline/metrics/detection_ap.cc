@@ -1,11 +1,11 @@
 #include "touchline/metrics/detection_ap.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
-
-#include <fmt/format.h>
 
 namespace touchline {
 namespace {
@@ -36,7 +36,8 @@ Status ApOptions::Validate() const {
     }
   }
   if (recall_points < 2) {
-    return InvalidArgument(fmt::format("ApOptions.recall_points: {} (must be >= 2)", recall_points));
+    return InvalidArgument(
+        fmt::format("ApOptions.recall_points: {} (must be >= 2)", recall_points));
   }
   if (!(operating_score >= 0 && operating_score <= 1)) {
     return InvalidArgument(

@@ -1,8 +1,8 @@
 #include "touchline/metrics/detection_ap.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace touchline {
 namespace {
@@ -62,9 +62,9 @@ TEST(EvaluateClassAp, DegenerateNoDetectionsAndNoTruth) {
   EXPECT_TRUE(std::isnan(no_truth.ap));
   EXPECT_TRUE(std::isnan(EvaluateClassAp({}).ap));
   // An image without truth still contributes its false positives.
-  const auto with_fp = EvaluateClassAp(
-      {ImageBoxes{{B(0, 0)}, {{B(0, 0), 0.5}}}, ImageBoxes{{}, {{B(0, 0), 0.9}}}},
-      {.iou_thresholds = {0.5}});
+  const auto with_fp =
+      EvaluateClassAp({ImageBoxes{{B(0, 0)}, {{B(0, 0), 0.5}}}, ImageBoxes{{}, {{B(0, 0), 0.9}}}},
+                      {.iou_thresholds = {0.5}});
   // Sorted: FP (0.9), TP (0.5): recall 0, 1; precision 0, 1/2; envelope 1/2, 1/2.
   EXPECT_NEAR(with_fp.ap50, 0.5, 1e-12);
 }
@@ -72,8 +72,7 @@ TEST(EvaluateClassAp, DegenerateNoDetectionsAndNoTruth) {
 TEST(EvaluateClassAp, NominalDuplicatesAreFalsePositives) {
   // A lower-scored duplicate cannot lower AP: the envelope keeps precision 1
   // up to recall 1.
-  const auto low_dup =
-      EvaluateClassAp({ImageBoxes{{B(0, 0)}, {{B(0, 0), 0.9}, {B(0, 0), 0.8}}}});
+  const auto low_dup = EvaluateClassAp({ImageBoxes{{B(0, 0)}, {{B(0, 0), 0.9}, {B(0, 0), 0.8}}}});
   EXPECT_DOUBLE_EQ(low_dup.ap, 1.0);
   EXPECT_DOUBLE_EQ(low_dup.precision, 1.0);  // Best F1 cut drops the duplicate.
   // A loose box scored above a tight one: at IoU 0.5 the loose box (IoU

@@ -1,11 +1,11 @@
 #include "touchline/metrics/detection_eval.h"
 
-#include <filesystem>
-#include <set>
-
 #include <fmt/format.h>
+
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 
 #include "touchline/detect/yolo_dataset.h"
 #include "touchline/util/log.h"
@@ -98,7 +98,8 @@ Result<DetectionEvalReport> EvaluateDetectionOnDataset(const DetectionEvalOption
   for (size_t i = 0; i < samples.size(); ++i) {
     const YoloSample& s = samples[i];
     cv::Mat image = cv::imread(s.image_path.string(), cv::IMREAD_COLOR);
-    if (image.empty()) return ParseError(fmt::format("{}: cannot decode image", s.image_path.string()));
+    if (image.empty())
+      return ParseError(fmt::format("{}: cannot decode image", s.image_path.string()));
     if (options.unstretch_size) {
       cv::resize(image, image, *options.unstretch_size, 0, 0, cv::INTER_LINEAR);
     }

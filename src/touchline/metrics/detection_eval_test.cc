@@ -1,16 +1,16 @@
 #include "touchline/metrics/detection_eval.h"
 
-#include <cstdlib>
-#include <fstream>
-
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <fstream>
+
 #include "touchline/detect/detections_file.h"
-#include "touchline/util/file.h"
-#include "touchline/util/strings.h"
 #include "touchline/testing/test_data.h"
+#include "touchline/util/file.h"
 #include "touchline/util/json.h"
+#include "touchline/util/strings.h"
 
 namespace touchline {
 namespace {
@@ -101,9 +101,9 @@ TEST(DetectCommand, InvalidInputCorruptVideoMissingModelBadSize) {
   const auto dir = testing::TempDir();
   std::ofstream(dir / "broken.mp4") << std::string(2000, 'z');
   const auto model = testing::RequireModel("yolox-nano-coco/yolox_nano.onnx");
-  auto corrupt = testing::RunTouchline(fmt::format("detect --model {} --input {} --out {}",
-                                                   model.string(), (dir / "broken.mp4").string(),
-                                                   (dir / "o.jsonl").string()));
+  auto corrupt =
+      testing::RunTouchline(fmt::format("detect --model {} --input {} --out {}", model.string(),
+                                        (dir / "broken.mp4").string(), (dir / "o.jsonl").string()));
   EXPECT_EQ(corrupt.exit_code, 1);
   EXPECT_NE(corrupt.err.find("broken.mp4"), std::string::npos) << corrupt.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "o.jsonl"));
@@ -113,18 +113,18 @@ TEST(DetectCommand, InvalidInputCorruptVideoMissingModelBadSize) {
                                                    (dir / "o.jsonl").string()));
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("nope.onnx"), std::string::npos) << missing.err;
-  auto size = testing::RunTouchline(fmt::format("detect --model {} --input x --out y --size 100x100",
-                                                model.string()));
+  auto size = testing::RunTouchline(
+      fmt::format("detect --model {} --input x --out y --size 100x100", model.string()));
   EXPECT_EQ(size.exit_code, 2);
   EXPECT_NE(size.err.find("multiples of 32"), std::string::npos) << size.err;
 }
 
 TEST(EvalDetectionCommand, RealJsonKeys) {
-  auto result = testing::RunTouchline(fmt::format(
-      "eval detection --model {} --dataset {} --split valid --json --size 640x384 "
-      "--unstretch 1920x1080 --max-images 1",
-      testing::RequireModel("yolox-nano-coco/yolox_nano.onnx").string(),
-      testing::RequireData("football-players-detection").string()));
+  auto result = testing::RunTouchline(
+      fmt::format("eval detection --model {} --dataset {} --split valid --json --size 640x384 "
+                  "--unstretch 1920x1080 --max-images 1",
+                  testing::RequireModel("yolox-nano-coco/yolox_nano.onnx").string(),
+                  testing::RequireData("football-players-detection").string()));
   ASSERT_EQ(result.exit_code, 0) << result.err;
   auto j = ParseJson(result.out);
   ASSERT_TRUE(j.has_value()) << result.out;

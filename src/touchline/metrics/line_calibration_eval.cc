@@ -1,9 +1,9 @@
 #include "touchline/metrics/line_calibration_eval.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
-
-#include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -19,7 +19,8 @@ Status LineCalibrationEvalOptions::Validate() const {
   if (split.empty()) return InvalidArgument("eval option 'split' must not be empty");
   if (original_size_px.width <= 0 || original_size_px.height <= 0 || working_size_px.width <= 0 ||
       working_size_px.height <= 0) {
-    return InvalidArgument("eval options 'original_size_px' and 'working_size_px' must be positive");
+    return InvalidArgument(
+        "eval options 'original_size_px' and 'working_size_px' must be positive");
   }
   if (min_points < 1) return InvalidArgument("eval option 'min_points' must be >= 1");
   if (!(correct_px > 0)) return InvalidArgument("eval option 'correct_px' must be > 0");
@@ -47,14 +48,16 @@ Result<LineCalibrationEvalReport> EvaluateLineCalibration(const fs::path& datase
   const fs::path labels_dir = dataset_dir / o.split / "labels";
   const fs::path images_dir = dataset_dir / o.split / "images";
   if (!fs::is_directory(labels_dir)) {
-    return NotFound(fmt::format("{}: no labels folder (expected a pitch-keypoints split)", labels_dir.string()));
+    return NotFound(fmt::format("{}: no labels folder (expected a pitch-keypoints split)",
+                                labels_dir.string()));
   }
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(labels_dir)) {
     if (e.is_regular_file() && e.path().extension() == ".txt") files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
-  if (files.empty()) return NotFound(fmt::format("{}: no label files (*.txt)", labels_dir.string()));
+  if (files.empty())
+    return NotFound(fmt::format("{}: no label files (*.txt)", labels_dir.string()));
   std::vector<size_t> picked;
   if (o.max_images == 0 || o.max_images >= static_cast<int>(files.size())) {
     for (size_t i = 0; i < files.size(); ++i) picked.push_back(i);
@@ -77,7 +80,8 @@ Result<LineCalibrationEvalReport> EvaluateLineCalibration(const fs::path& datase
   for (size_t idx : picked) {
     progress.Update(++done);
     TL_ASSIGN_OR_RETURN(std::string text, ReadFileToString(files[idx]));
-    TL_ASSIGN_OR_RETURN(KeypointLabel label, ParseKeypointLabel(text, files[idx].string(), o.original_size_px));
+    TL_ASSIGN_OR_RETURN(KeypointLabel label,
+                        ParseKeypointLabel(text, files[idx].string(), o.original_size_px));
     if (static_cast<int>(label.points.size()) < o.min_points) continue;
     fs::path image_path;
     for (const char* ext : {".jpg", ".jpeg", ".png"}) {
@@ -88,7 +92,8 @@ Result<LineCalibrationEvalReport> EvaluateLineCalibration(const fs::path& datase
       }
     }
     if (image_path.empty()) {
-      return NotFound(fmt::format("{}: no image beside label {}", images_dir.string(), files[idx].filename().string()));
+      return NotFound(fmt::format("{}: no image beside label {}", images_dir.string(),
+                                  files[idx].filename().string()));
     }
     cv::Mat image = cv::imread(image_path.string(), cv::IMREAD_COLOR);
     if (image.empty()) return IoError(fmt::format("{}: cannot decode image", image_path.string()));
@@ -104,7 +109,8 @@ Result<LineCalibrationEvalReport> EvaluateLineCalibration(const fs::path& datase
     }
     const auto t0 = std::chrono::steady_clock::now();
     auto calib = CalibrateFromLines(image, DefaultPitchModel(), {}, o.calibration);
-    ir.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ir.ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ms_total += ir.ms;
     ++r.images;
     if (!calib) {

@@ -1,8 +1,8 @@
 #include "touchline/metrics/line_calibration_eval.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "touchline/testing/test_data.h"
@@ -66,7 +66,8 @@ TEST(LineCalibrationEval, RealFrameAgainstItsKeypointLabel) {
 }
 
 TEST(LineCalibrationEval, KeypointErrorsOfTheTrueHomographyAreZero) {
-  const auto h = Homography::FromImageFromPitch(cv::Matx33d(10, 1, 100, 0.5, 8, 50, 0.001, 0.002, 1));
+  const auto h =
+      Homography::FromImageFromPitch(cv::Matx33d(10, 1, 100, 0.5, 8, 50, 0.001, 0.002, 1));
   ASSERT_TRUE(h);
   std::vector<Correspondence> points;
   for (cv::Point2d p : {cv::Point2d(0, 0), cv::Point2d(52.5, 34), cv::Point2d(105, 68)}) {
@@ -94,7 +95,8 @@ TEST(LineCalibrationEval, MissingSplitAndMalformedLabelAreClearErrors) {
   ASSERT_TRUE(WriteFileAtomic(dir / "valid" / "labels" / "a.txt", "0 0.5 0.5 1 1 0.1 0.2\n"));
   auto malformed = EvaluateLineCalibration(dir, o);
   ASSERT_FALSE(malformed);
-  EXPECT_NE(malformed.error().message.find("a.txt"), std::string::npos) << malformed.error().message;
+  EXPECT_NE(malformed.error().message.find("a.txt"), std::string::npos)
+      << malformed.error().message;
 
   o.working_size_px = {0, 540};
   EXPECT_FALSE(EvaluateLineCalibration(dir, o));
@@ -104,7 +106,8 @@ TEST(LineCalibrationEval, ALabelWithoutItsImageIsNamed) {
   const auto dir = testing::TempDir();
   fs::create_directories(dir / "valid" / "labels");
   std::string line = "0 0.5 0.5 1 1";
-  for (int k = 0; k < 32; ++k) line += k < 6 ? fmt::format(" {} {} 2", 0.1 + 0.1 * k, 0.2 + 0.05 * k) : " 0 0 0";
+  for (int k = 0; k < 32; ++k)
+    line += k < 6 ? fmt::format(" {} {} 2", 0.1 + 0.1 * k, 0.2 + 0.05 * k) : " 0 0 0";
   ASSERT_TRUE(WriteFileAtomic(dir / "valid" / "labels" / "b.txt", line + "\n"));
   auto r = EvaluateLineCalibration(dir, {});
   ASSERT_FALSE(r);
@@ -119,8 +122,9 @@ TEST(LineCalibrationEval, ALabelWithoutItsImageIsNamed) {
 TEST(CalibrateFromLinesCommand, RealClipAndBadInput) {
   const auto video = testing::RequireData("videos/dfl-bundesliga-08fd33_4/08fd33_4.mp4");
   const auto dir = testing::TempDir();
-  auto ok = testing::RunTouchline(fmt::format("calibrate --from-lines {} --frame 72 --out {} --json", video.string(),
-                                              (dir / "c.json").string()));
+  auto ok =
+      testing::RunTouchline(fmt::format("calibrate --from-lines {} --frame 72 --out {} --json",
+                                        video.string(), (dir / "c.json").string()));
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   auto j = ParseJson(ok.out);
   ASSERT_TRUE(j) << ok.out;
@@ -128,27 +132,32 @@ TEST(CalibrateFromLinesCommand, RealClipAndBadInput) {
   EXPECT_GE((*j)["supported_markings"].get<int>(), 3);
   EXPECT_TRUE(fs::exists(dir / "c.json"));
 
-  auto missing = testing::RunTouchline(fmt::format("calibrate --from-lines {} --out {}", (dir / "nope.mp4").string(),
-                                                   (dir / "m.json").string()));
+  auto missing =
+      testing::RunTouchline(fmt::format("calibrate --from-lines {} --out {}",
+                                        (dir / "nope.mp4").string(), (dir / "m.json").string()));
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("nope.mp4"), std::string::npos) << missing.err;
   ASSERT_TRUE(WriteFileAtomic(dir / "corrupt.mp4", std::string(4096, '\x17')));
-  auto corrupt = testing::RunTouchline(fmt::format("calibrate --from-lines {} --out {}",
-                                                   (dir / "corrupt.mp4").string(), (dir / "m.json").string()));
+  auto corrupt =
+      testing::RunTouchline(fmt::format("calibrate --from-lines {} --out {}",
+                                        (dir / "corrupt.mp4").string(), (dir / "m.json").string()));
   EXPECT_EQ(corrupt.exit_code, 1);
   EXPECT_NE(corrupt.err.find("corrupt.mp4"), std::string::npos) << corrupt.err;
-  auto past = testing::RunTouchline(fmt::format("calibrate --from-lines {} --frame 500 --out {}", video.string(),
-                                                (dir / "m.json").string()));
+  auto past = testing::RunTouchline(fmt::format("calibrate --from-lines {} --frame 500 --out {}",
+                                                video.string(), (dir / "m.json").string()));
   EXPECT_EQ(past.exit_code, 1);
   EXPECT_NE(past.err.find("past the end"), std::string::npos) << past.err;
-  ASSERT_TRUE(cv::imwrite((dir / "grass.png").string(), cv::Mat(270, 480, CV_8UC3, cv::Scalar(40, 140, 50))));
-  auto grass = testing::RunTouchline(fmt::format("calibrate --from-lines {} --out {}", (dir / "grass.png").string(),
-                                                 (dir / "m.json").string()));
+  ASSERT_TRUE(cv::imwrite((dir / "grass.png").string(),
+                          cv::Mat(270, 480, CV_8UC3, cv::Scalar(40, 140, 50))));
+  auto grass =
+      testing::RunTouchline(fmt::format("calibrate --from-lines {} --out {}",
+                                        (dir / "grass.png").string(), (dir / "m.json").string()));
   EXPECT_EQ(grass.exit_code, 1);
   EXPECT_NE(grass.err.find("pitch-line pixels"), std::string::npos) << grass.err;
   EXPECT_FALSE(fs::exists(dir / "m.json"));
-  auto both = testing::RunTouchline(fmt::format("calibrate --from-lines {} --points {} --out {}", video.string(),
-                                                (dir / "p.json").string(), (dir / "m.json").string()));
+  auto both = testing::RunTouchline(fmt::format("calibrate --from-lines {} --points {} --out {}",
+                                                video.string(), (dir / "p.json").string(),
+                                                (dir / "m.json").string()));
   EXPECT_EQ(both.exit_code, 2);
 }
 

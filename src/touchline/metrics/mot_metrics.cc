@@ -1,12 +1,12 @@
 #include "touchline/metrics/mot_metrics.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <numeric>
-
-#include <fmt/format.h>
 
 #include "touchline/math/linear_assignment.h"
 
@@ -58,16 +58,16 @@ std::vector<std::pair<int, int>> MaxScorePairs(const CostMatrix& score) {
   return SolveLinearAssignment(cost).Pairs();
 }
 
-Status CheckUniqueIds(const std::vector<MotObject>& objects, std::string_view what, std::string_view seq,
-                      int frame) {
+Status CheckUniqueIds(const std::vector<MotObject>& objects, std::string_view what,
+                      std::string_view seq, int frame) {
   std::vector<std::int64_t> ids;
   ids.reserve(objects.size());
   for (const MotObject& o : objects) ids.push_back(o.id);
   std::sort(ids.begin(), ids.end());
   auto dup = std::adjacent_find(ids.begin(), ids.end());
   if (dup != ids.end()) {
-    return InvalidArgument(fmt::format("sequence {} frame {}: {} id {} appears more than once", seq, frame,
-                                       what, *dup));
+    return InvalidArgument(fmt::format("sequence {} frame {}: {} id {} appears more than once", seq,
+                                       frame, what, *dup));
   }
   return OkStatus();
 }
@@ -76,7 +76,8 @@ Result<Prepared> Preprocess(const MotSequence& seq, MotPreprocessing mode) {
   if (mode == MotPreprocessing::kAuto) {
     bool all_classes = true;
     for (const MotFrame& f : seq.frames) {
-      for (const MotObject& g : f.gt) all_classes = all_classes && g.class_id >= 1 && g.class_id <= kMaxClass;
+      for (const MotObject& g : f.gt)
+        all_classes = all_classes && g.class_id >= 1 && g.class_id <= kMaxClass;
     }
     mode = all_classes ? MotPreprocessing::kMot17 : MotPreprocessing::kMot15;
   }
@@ -95,10 +96,11 @@ Result<Prepared> Preprocess(const MotSequence& seq, MotPreprocessing mode) {
     TL_RETURN_IF_ERROR(CheckUniqueIds(f.gt, "ground-truth", seq.name, frame));
     for (const MotObject& p : f.pred) {
       if (p.class_id > kPedestrian) {
-        return InvalidArgument(fmt::format(
-            "sequence {} frame {}: tracker box of id {} has class {}; evaluation is only valid for the "
-            "pedestrian class (1, or -1 for none)",
-            seq.name, frame, p.id, p.class_id));
+        return InvalidArgument(
+            fmt::format("sequence {} frame {}: tracker box of id {} has class {}; evaluation is "
+                        "only valid for the "
+                        "pedestrian class (1, or -1 for none)",
+                        seq.name, frame, p.id, p.class_id));
       }
     }
     CostMatrix iou = IouMatrix(f.gt, f.pred);
@@ -106,10 +108,11 @@ Result<Prepared> Preprocess(const MotSequence& seq, MotPreprocessing mode) {
     if (use_classes && !f.gt.empty() && !f.pred.empty()) {
       for (const MotObject& g : f.gt) {
         if (g.class_id < 1 || g.class_id > kMaxClass) {
-          return InvalidArgument(fmt::format(
-              "sequence {} frame {}: ground-truth id {} has class {}, not a MOTChallenge class 1..13 "
-              "(use MOT15 preprocessing for files without classes)",
-              seq.name, frame, g.id, g.class_id));
+          return InvalidArgument(
+              fmt::format("sequence {} frame {}: ground-truth id {} has class {}, not a "
+                          "MOTChallenge class 1..13 "
+                          "(use MOT15 preprocessing for files without classes)",
+                          seq.name, frame, g.id, g.class_id));
         }
       }
       CostMatrix score = iou;
@@ -118,7 +121,8 @@ Result<Prepared> Preprocess(const MotSequence& seq, MotPreprocessing mode) {
       }
       for (auto [r, c] : MaxScorePairs(score)) {
         if (!(score.at(r, c) > kEps)) continue;
-        if (std::find(distractors.begin(), distractors.end(), f.gt[r].class_id) != distractors.end()) {
+        if (std::find(distractors.begin(), distractors.end(), f.gt[r].class_id) !=
+            distractors.end()) {
           remove_pred[c] = 1;
         }
       }
@@ -127,7 +131,8 @@ Result<Prepared> Preprocess(const MotSequence& seq, MotPreprocessing mode) {
     for (size_t i = 0; i < f.gt.size(); ++i) {
       const MotObject& g = f.gt[i];
       const bool considered = static_cast<int>(g.conf) != 0;
-      if (considered && (!use_classes || g.class_id == kPedestrian)) keep_gt.push_back(static_cast<int>(i));
+      if (considered && (!use_classes || g.class_id == kPedestrian))
+        keep_gt.push_back(static_cast<int>(i));
     }
     for (size_t j = 0; j < f.pred.size(); ++j) {
       if (remove_pred[j]) {
@@ -149,7 +154,8 @@ Result<Prepared> Preprocess(const MotSequence& seq, MotPreprocessing mode) {
     out.num_pred_dets += static_cast<std::int64_t>(keep_pred.size());
   }
   // Relabel ids to 0..n-1 in increasing order of the original id.
-  auto relabel = [&](const std::vector<std::vector<std::int64_t>>& raw, std::vector<int> Step::*field) {
+  auto relabel = [&](const std::vector<std::vector<std::int64_t>>& raw,
+                     std::vector<int> Step::*field) {
     std::map<std::int64_t, int> map;
     for (const auto& ids : raw) {
       for (std::int64_t id : ids) map.emplace(id, 0);
@@ -320,7 +326,8 @@ HotaMetrics ComputeHota(const Prepared& d) {
     }
     CostMatrix score(s.iou.rows, s.iou.cols);
     for (int i = 0; i < score.rows; ++i) {
-      for (int j = 0; j < score.cols; ++j) score.at(i, j) = alignment.at(s.gt[i], s.pred[j]) * s.iou.at(i, j);
+      for (int j = 0; j < score.cols; ++j)
+        score.at(i, j) = alignment.at(s.gt[i], s.pred[j]) * s.iou.at(i, j);
     }
     const std::vector<std::pair<int, int>> pairs = MaxScorePairs(score);
     for (int a = 0; a < kHotaAlphas; ++a) {
@@ -363,18 +370,24 @@ double Mean(const HotaArray& a) { return std::accumulate(a.begin(), a.end(), 0.0
 
 std::string_view ToString(MotPreprocessing p) {
   switch (p) {
-    case MotPreprocessing::kAuto: return "auto";
-    case MotPreprocessing::kMot15: return "mot15";
-    case MotPreprocessing::kMot17: return "mot17";
-    case MotPreprocessing::kMot20: return "mot20";
-    case MotPreprocessing::kNone: return "none";
+    case MotPreprocessing::kAuto:
+      return "auto";
+    case MotPreprocessing::kMot15:
+      return "mot15";
+    case MotPreprocessing::kMot17:
+      return "mot17";
+    case MotPreprocessing::kMot20:
+      return "mot20";
+    case MotPreprocessing::kNone:
+      return "none";
   }
   return "auto";
 }
 
 std::optional<MotPreprocessing> MotPreprocessingFromString(std::string_view name) {
-  for (MotPreprocessing p : {MotPreprocessing::kAuto, MotPreprocessing::kMot15, MotPreprocessing::kMot17,
-                             MotPreprocessing::kMot20, MotPreprocessing::kNone}) {
+  for (MotPreprocessing p :
+       {MotPreprocessing::kAuto, MotPreprocessing::kMot15, MotPreprocessing::kMot17,
+        MotPreprocessing::kMot20, MotPreprocessing::kNone}) {
     if (ToString(p) == name) return p;
   }
   return std::nullopt;
@@ -386,23 +399,37 @@ Status MotEvalOptions::Validate() const {
     case MotPreprocessing::kMot15:
     case MotPreprocessing::kMot17:
     case MotPreprocessing::kMot20:
-    case MotPreprocessing::kNone: return OkStatus();
+    case MotPreprocessing::kNone:
+      return OkStatus();
   }
   return InvalidArgument("mot eval option preprocessing: unknown value");
 }
 
 double HotaAlpha(int a) { return 0.05 + a * 0.05; }
 
-double ClearMetrics::Mota() const { return Ratio(static_cast<double>(tp - fp - idsw), static_cast<double>(tp + fn)); }
-double ClearMetrics::Moda() const { return Ratio(static_cast<double>(tp - fp), static_cast<double>(tp + fn)); }
+double ClearMetrics::Mota() const {
+  return Ratio(static_cast<double>(tp - fp - idsw), static_cast<double>(tp + fn));
+}
+double ClearMetrics::Moda() const {
+  return Ratio(static_cast<double>(tp - fp), static_cast<double>(tp + fn));
+}
 double ClearMetrics::Motp() const { return Ratio(motp_sum, static_cast<double>(tp)); }
-double ClearMetrics::Recall() const { return Ratio(static_cast<double>(tp), static_cast<double>(tp + fn)); }
-double ClearMetrics::Precision() const { return Ratio(static_cast<double>(tp), static_cast<double>(tp + fp)); }
+double ClearMetrics::Recall() const {
+  return Ratio(static_cast<double>(tp), static_cast<double>(tp + fn));
+}
+double ClearMetrics::Precision() const {
+  return Ratio(static_cast<double>(tp), static_cast<double>(tp + fp));
+}
 
-double IdentityMetrics::Idr() const { return Ratio(static_cast<double>(idtp), static_cast<double>(idtp + idfn)); }
-double IdentityMetrics::Idp() const { return Ratio(static_cast<double>(idtp), static_cast<double>(idtp + idfp)); }
+double IdentityMetrics::Idr() const {
+  return Ratio(static_cast<double>(idtp), static_cast<double>(idtp + idfn));
+}
+double IdentityMetrics::Idp() const {
+  return Ratio(static_cast<double>(idtp), static_cast<double>(idtp + idfp));
+}
 double IdentityMetrics::Idf1() const {
-  return Ratio(static_cast<double>(idtp), idtp + 0.5 * static_cast<double>(idfp) + 0.5 * static_cast<double>(idfn));
+  return Ratio(static_cast<double>(idtp),
+               idtp + 0.5 * static_cast<double>(idfp) + 0.5 * static_cast<double>(idfn));
 }
 
 HotaArray HotaMetrics::DetA() const {

@@ -1,8 +1,8 @@
 #include "touchline/metrics/mot_metrics.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace touchline {
 namespace {
@@ -122,10 +122,10 @@ TEST(MotMetrics, NominalLocalisationOverAlphas) {
 TEST(MotMetrics, NominalMot17DistractorsAndZeroMarked) {
   MotSequence s;
   MotFrame f;
-  f.gt = {Obj(1, {0, 0, 10, 20}, 1, 1),       // pedestrian
-          Obj(2, {100, 0, 10, 20}, 0, 7),     // static person (distractor)
-          Obj(3, {200, 0, 10, 20}, 0, 1),     // zero-marked pedestrian
-          Obj(4, {300, 0, 30, 20}, 0, 3)};    // car, not a distractor
+  f.gt = {Obj(1, {0, 0, 10, 20}, 1, 1),     // pedestrian
+          Obj(2, {100, 0, 10, 20}, 0, 7),   // static person (distractor)
+          Obj(3, {200, 0, 10, 20}, 0, 1),   // zero-marked pedestrian
+          Obj(4, {300, 0, 30, 20}, 0, 3)};  // car, not a distractor
   f.pred = {Obj(1, {0, 0, 10, 20}), Obj(2, {100, 0, 10, 20}), Obj(3, {200, 0, 10, 20}),
             Obj(4, {300, 0, 30, 20})};
   s.frames = {f};
@@ -204,7 +204,7 @@ TEST(MotMetrics, InvalidInput) {
 }
 
 TEST(MotMetrics, NominalCombineWeightsLikeTrackEval) {
-  auto a = EvaluateMotSequence(SingleObject({10, 10, 11, 11}), {});  // AssA 0.5, TP 4
+  auto a = EvaluateMotSequence(SingleObject({10, 10, 11, 11}), {});    // AssA 0.5, TP 4
   auto b = EvaluateMotSequence(SingleObject({3, 3, 3, 3, 3, 3}), {});  // AssA 1, TP 6
   ASSERT_TRUE(a && b);
   MotMetrics c = CombineMotMetrics({*a, *b});
@@ -218,8 +218,8 @@ TEST(MotMetrics, NominalCombineWeightsLikeTrackEval) {
   OrderedJson j = MotMetricsToJson(c);
   EXPECT_NEAR(j["HOTA"].get<double>(), 100 * std::sqrt(0.8), 1e-9);
   EXPECT_EQ(j["IDSW"].get<int>(), 1);
-  for (const char* key : {"sequences", "HOTA", "DetA", "AssA", "LocA", "MOTA", "MOTP", "IDF1", "IDP", "IDR",
-                          "IDSW", "FP", "FN", "Frag", "MT", "PT", "ML"}) {
+  for (const char* key : {"sequences", "HOTA", "DetA", "AssA", "LocA", "MOTA", "MOTP", "IDF1",
+                          "IDP", "IDR", "IDSW", "FP", "FN", "Frag", "MT", "PT", "ML"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
 }
