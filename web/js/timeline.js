@@ -99,7 +99,12 @@ export class Timeline {
     if (!instant) d.style.width = `${((Math.min(t.end_ms, to) - Math.max(t.start_ms, from)) / span) * 100}%`;
     d.style.background = colourForCode(t.code);
     d.title = `${t.code} ${formatTime(t.start_ms)}${instant ? '' : `–${formatTime(t.end_ms)}`} (${t.analyst})`;
-    if (!instant) d.textContent = t.code.split('.').pop();
+    // A label only where it has room (2 % of the window, about 24 px): see
+    // .tag.labelled in app.css.
+    if (!instant && (Math.min(t.end_ms, to) - Math.max(t.start_ms, from)) / span >= 0.02) {
+      d.textContent = t.code.split('.').pop();
+      d.classList.add('labelled');
+    }
     return d;
   }
 
@@ -202,11 +207,13 @@ export class Timeline {
     if (!this.playhead || !this.rangeShown) return;
     const [from, to] = this.rangeShown;
     const t = this.app.player.mediaTimeMs;
-    if (this.seekFill && this.seekExtent) this.seekFill.style.width = `${Math.min(100, (t / this.seekExtent) * 100)}%`;
+    // Both move by transform on layers of their own: a step repaints neither
+    // the lanes (thousands of tags in a full match's "fit" view) nor the bar.
+    if (this.seekFill && this.seekExtent) this.seekFill.style.transform = `scaleX(${Math.min(1, t / this.seekExtent)})`;
     if (t < from || t > to) { this.render(); return; }
     const lane = this.container.querySelector('.lane');
     const offset = lane ? lane.offsetLeft : 90;
     const width = lane ? lane.clientWidth : this.container.clientWidth - 90;
-    this.playhead.style.left = `${offset + ((t - from) / (to - from)) * width}px`;
+    this.playhead.style.transform = `translateX(${offset + ((t - from) / (to - from)) * width}px)`;
   }
 }
