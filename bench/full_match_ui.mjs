@@ -73,7 +73,7 @@ try {
     'GET tags (1 min window)': () => h.api(server, TOKEN, 'GET', `/api/matches/${id}/tags?from_ms=2700000&to_ms=2760000`),
     'GET changes (poll)': () => h.api(server, TOKEN, 'GET', `/api/matches/${id}/changes?since=${rev}`),
     'GET query (passes)': () => h.api(server, TOKEN, 'GET', `/api/matches/${id}/query?where=${encodeURIComponent('code ^= attacking.pass')}`),
-    'PATCH tag (qualifier)': (i) => h.api(server, TOKEN, 'PATCH', `/api/tags/${tags[i % tags.length].id}`, { analyst: 'bench', qualifiers: { outcome: i % 2 ? 'success' : 'fail' } }),
+    'PATCH tag (qualifier)': (i) => h.api(server, TOKEN, 'PATCH', `/api/tags/${tags[i % tags.length].id}`, { analyst: 'bench', qualifiers: { outcome: i % 2 ? 'success' : 'failure' } }),
   };
   for (const [name, fn] of Object.entries(routes)) {
     const times = [];

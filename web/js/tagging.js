@@ -68,6 +68,7 @@ export class TaggingPanel {
     this.schema = schema;
     this.codes = new Map(schema.codes.map((c) => [c.code, c]));
     this.qualifierDefs = new Map(schema.qualifiers.map((q) => [q.name, q]));
+    document.getElementById('qualifiers').dataset.shape = '';  // Menus of the new schema.
     this.hotkeys.clear();
     this.buttons.clear();
     const box = document.getElementById('code-buttons');
@@ -259,10 +260,29 @@ export class TaggingPanel {
   }
 
   // Qualifier pickers for the selected tag's code (its own and inherited).
+  // The same tag with the same qualifiers (its save came back, a poll brought
+  // another analyst's edit) updates the controls in place: rebuilding them
+  // would take the focus from the control the analyst is on (Tab from one
+  // qualifier to the next, then the save's answer) and drop what they are
+  // typing. The focused control keeps its value; it saves on change.
   renderQualifiers() {
     const box = document.getElementById('qualifiers');
-    box.replaceChildren();
     const tag = this.app.selectedTag();
+    const def = tag && this.schema ? this.codes.get(tag.code) : null;
+    const names = !tag || !this.schema ? [] : def ? def.qualifiers : Object.keys(tag.qualifiers || {});
+    const shape = tag && this.schema ? JSON.stringify([tag.id, tag.code, names]) : null;
+    if (shape !== null && box.dataset.shape === shape) {
+      for (const input of box.querySelectorAll('[data-qualifier]')) {
+        if (input === document.activeElement) continue;
+        const value = (tag.qualifiers || {})[input.dataset.qualifier] || '';
+        if (input.value !== value) input.value = value;
+      }
+      if (box.querySelector('input[list="roster"]')) this.renderRoster();
+      this.renderLocation();
+      return;
+    }
+    box.replaceChildren();
+    box.dataset.shape = shape ?? '';
     if (!tag || !this.schema) {
       box.textContent = 'Select or make a tag to set its qualifiers.';
       box.className = 'qualifiers hint';
@@ -270,8 +290,6 @@ export class TaggingPanel {
       return;
     }
     box.className = 'qualifiers';
-    const def = this.codes.get(tag.code);
-    const names = def ? def.qualifiers : Object.keys(tag.qualifiers || {});
     for (const name of names) {
       const q = this.qualifierDefs.get(name) || { name, label: name, type: 'text', values: [] };
       const label = document.createElement('label');

@@ -519,6 +519,53 @@ describe('coding a match', () => {
     }
   });
 
+  test('finding 2: a save or another analyst\'s edit keeps the focused qualifier and what is typed in it', async () => {
+    const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
+    try {
+      const id = await makeTag(page, 96);
+      const player = page.locator('#qualifiers input[data-qualifier="player"]');
+      await player.focus();
+      await page.keyboard.type('A9');
+      // Tab (or Shift+Tab where Player is the last control) to a neighbouring
+      // qualifier: the blur saves the player, and the save's answer comes back
+      // while the analyst is on the next control.
+      const last = await page.evaluate(() => {
+        const all = [...document.querySelectorAll('#qualifiers [data-qualifier]')];
+        return all[all.length - 1].dataset.qualifier === 'player';
+      });
+      const before = await page.evaluate((tid) => window.touchline.tags.get(tid).revision, id);
+      await page.keyboard.press(last ? 'Shift+Tab' : 'Tab');
+      const on = await page.evaluate(() => document.activeElement.dataset.qualifier || '');
+      assert.ok(on && on !== 'player', `focus moved to a neighbouring qualifier (on '${on}')`);
+      await page.waitForFunction(([tid, r]) => window.touchline.tags.get(tid).revision > r &&
+        window.touchline.tags.get(tid).qualifiers.player === 'A9', [id, before]);
+      await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
+      const still = await page.evaluate(() => {
+        const a = document.activeElement;
+        return [a.dataset.qualifier || a.tagName, a.isConnected, getComputedStyle(a).outlineStyle];
+      });
+      assert.deepEqual(still.slice(0, 2), [on, true], 'the save took the focus away');
+      assert.notEqual(still[2], 'none', 'the focus ring stays');
+      // Typing in Player while another analyst changes the same tag: the poll
+      // brings erik's outcome, what dora types stays.
+      await player.focus();
+      await player.fill('');
+      await page.keyboard.type('B1');
+      const rev = await page.evaluate((tid) => window.touchline.tags.get(tid).revision, id);
+      const other = await h.api(server, TOKEN, 'PATCH', `/api/tags/${id}`, { analyst: 'erik', qualifiers: { outcome: 'failure' } });
+      assert.equal(other.status, 200, other.text);
+      await page.waitForFunction(([tid, r]) => window.touchline.tags.get(tid).revision > r, [id, rev]);
+      await page.waitForFunction(() => document.querySelector('#qualifiers select[data-qualifier="outcome"]').value === 'failure');
+      assert.equal(await page.evaluate(() => document.activeElement.dataset.qualifier), 'player');
+      assert.equal(await player.inputValue(), 'B1');
+      await page.keyboard.press('Enter');
+      const t = await waitFor(async () => { const x = await getTag(id); return x.qualifiers.player === 'B1' ? x : null; }, 'typed player saved');
+      assert.equal(t.qualifiers.outcome, 'failure');
+    } finally {
+      await context.close();
+    }
+  });
+
   test('finding 10: the Player qualifier names one of the players involved, from the labels in use', async () => {
     const { context, page } = await h.openUi(browser, server, TOKEN, 'dora', { matchId });
     try {
@@ -710,10 +757,11 @@ describe('coding a match', () => {
       // A visible focus ring on keyboard focus.
       await page.keyboard.press('Tab');
       const ring = await page.evaluate(() => {
-        const s = getComputedStyle(document.activeElement);
-        return [s.outlineStyle, parseFloat(s.outlineWidth)];
+        const a = document.activeElement;
+        const s = getComputedStyle(a);
+        return [s.outlineStyle, parseFloat(s.outlineWidth), `${a.tagName}#${a.id}.${a.className}[${a.dataset.qualifier || ''}]`];
       });
-      assert.notEqual(ring[0], 'none');
+      assert.notEqual(ring[0], 'none', `focus on ${ring[2]}`);
       assert.ok(ring[1] >= 2, `outline ${ring}`);
     } finally {
       await context.close();
