@@ -92,6 +92,49 @@ class Engine {
     }
   }
 
+  const PlayerState* State(size_t i, int player) const {
+    for (const auto& s : F(i).players)
+      if (s.player == player) return &s;
+    return nullptr;
+  }
+
+  // The ball's offset from the player's feet in the image, in metres at the
+  // player's distance (RuleEngineOptions::image_control), when both were seen.
+  std::optional<Vec> ImageOffset(size_t i, const PlayerState& s) const {
+    const auto& ball = F(i).ball;
+    if (!o_.image_control || !ball || !ball->image || !s.image || !(s.image->height_px > 0))
+      return std::nullopt;
+    const double k = o_.person_height_m / s.image->height_px;
+    return Vec{(ball->image->x_px - s.image->x_px) * k, (ball->image->y_px - s.image->y_px) * k};
+  }
+
+  // Player to ball distance for the control and challenge rules: in the image
+  // when both have image positions, else on the pitch.
+  double ControlDistance(size_t i, const PlayerState& s, Vec b) const {
+    if (auto off = ImageOffset(i, s)) return Norm(*off);
+    return std::hypot(s.x_m - b.x, s.y_m - b.y);
+  }
+
+  // Velocity of the ball relative to `player` from his image offsets at the
+  // first and last frames within [t0, t1] that have one.
+  std::optional<Vec> ImageRelativeVelocity(size_t i, int player, double t0, double t1) const {
+    size_t a = i, b = i;
+    while (a > 0 && T(a - 1) >= t0) --a;
+    while (b + 1 < n_ && T(b + 1) <= t1) ++b;
+    auto offset = [&](size_t j) -> std::optional<Vec> {
+      const PlayerState* s = State(j, player);
+      return s ? ImageOffset(j, *s) : std::nullopt;
+    };
+    std::optional<Vec> oa, ob;
+    for (; a < b && !(oa = offset(a)); ++a) {
+    }
+    for (; b > a && !(ob = offset(b)); --b) {
+    }
+    if (a >= b || !oa || !ob || !(T(b) > T(a))) return std::nullopt;
+    const double dt = T(b) - T(a);
+    return Vec{(ob->x - oa->x) / dt, (ob->y - oa->y) / dt};
+  }
+
   double PlayerDistance(size_t i, int player, Vec p) const {
     for (const auto& s : F(i).players) {
       if (s.player == player) return std::hypot(s.x_m - p.x, s.y_m - p.y);
@@ -139,7 +182,7 @@ class Engine {
       int best = -1;
       double best_d = INFINITY, second_d = INFINITY;
       for (const auto& s : F(i).players) {
-        const double dist = std::hypot(s.x_m - b->x, s.y_m - b->y);
+        const double dist = ControlDistance(i, s, *b);
         if (dist < best_d) {
           second_d = best_d;
           best_d = dist;
@@ -155,14 +198,28 @@ class Engine {
       // ones: smoothing across a touch that reverses the ball would make a
       // fast ball look slow.
       const Vec vp = PlayerVelocity(i, best);
-      const double relative = std::max(Norm(Vec{before_v[i].x - vp.x, before_v[i].y - vp.y}),
-                                       Norm(Vec{after_v[i].x - vp.x, after_v[i].y - vp.y}));
+      double relative = std::max(Norm(Vec{before_v[i].x - vp.x, before_v[i].y - vp.y}),
+                                 Norm(Vec{after_v[i].x - vp.x, after_v[i].y - vp.y}));
+      // From video: the ball's motion relative to the player in the image
+      // (camera motion cancels; depth noise of the pitch positions does not
+      // enter), and the touch as a kink of that motion.
+      std::optional<double> image_kink;
+      if (const PlayerState* s = State(i, best); s && ImageOffset(i, *s)) {
+        auto before_r = ImageRelativeVelocity(i, best, T(i) - h, T(i));
+        auto after_r = ImageRelativeVelocity(i, best, T(i), T(i) + h);
+        if (before_r || after_r) {
+          const Vec vb = before_r.value_or(*after_r), va = after_r.value_or(*before_r);
+          relative = std::max(Norm(vb), Norm(va));
+          if (before_r && after_r) image_kink = Norm(Vec{va.x - vb.x, va.y - vb.y});
+        }
+      }
       const bool fast = relative > o_.flyby_speed_mps;
       fast_[i] = fast;
       if (fast) {
-        const bool touch = kink[i] >= o_.touch_velocity_change_mps &&
-                           (i == 0 || kink[i] >= kink[i - 1]) &&
-                           (i + 1 == n_ || kink[i] > kink[i + 1]);
+        const bool touch = image_kink ? *image_kink >= o_.touch_velocity_change_mps
+                                      : kink[i] >= o_.touch_velocity_change_mps &&
+                                            (i == 0 || kink[i] >= kink[i - 1]) &&
+                                            (i + 1 == n_ || kink[i] > kink[i + 1]);
         if (!touch) {
           ++summary_.flybys_rejected;
           continue;
@@ -508,6 +565,10 @@ class Engine {
     double confidence = 0.7;
     switch (dead.reason) {
       case DeadReason::kPeriodStart:
+        // Data that starts with the ball away from the centre spot starts in
+        // open play (a broadcast clip from mid-match): no restart to report.
+        if (!at_centre) return;
+        [[fallthrough]];
       case DeadReason::kGoal:
         type = EventType::kKickOff;
         confidence = at_centre ? 0.95 : 0.6;
@@ -646,7 +707,7 @@ class Engine {
         double best = o_.challenge_radius_m;
         for (const auto& p : F(next.first).players) {
           if (Info(p.player).team == next_team) continue;
-          const double dist = std::hypot(p.x_m - b1->x, p.y_m - b1->y);
+          const double dist = ControlDistance(next.first, p, *b1);
           if (dist <= best) {
             best = dist;
             challenger = p.player;
@@ -723,6 +784,7 @@ Status RuleEngineOptions::Validate() const {
     return OkStatus();
   };
   TL_RETURN_IF_ERROR(positive(control_radius_m, "control_radius_m"));
+  TL_RETURN_IF_ERROR(positive(person_height_m, "person_height_m"));
   TL_RETURN_IF_ERROR(positive(flyby_speed_mps, "flyby_speed_mps"));
   TL_RETURN_IF_ERROR(non_negative(touch_velocity_change_mps, "touch_velocity_change_mps"));
   TL_RETURN_IF_ERROR(positive(touch_window_s, "touch_window_s"));

@@ -23,6 +23,14 @@ struct RuleEngineOptions {
   // him (metres). Reach plus tracking error; 1.5 m keeps Metrica's receptions
   // (ball on the player, < 0.3 m) and leaves fly-bys at 2 m out.
   double control_radius_m = 1.5;
+  // Tracking from video (tracks.csv: image positions beside the pitch ones):
+  // who is near the ball, and how fast it moves relative to him, is measured
+  // in the image, in metres at the player's distance (his box height is
+  // person_height_m), so the control, fly-by and challenge rules keep their
+  // meaning where the calibration's depth error is metres. Provider tracking
+  // has no image positions and is not affected.
+  bool image_control = true;
+  double person_height_m = 1.8;
   // A ball faster than this (m/s, smoothed) near a player only counts as a
   // touch when its velocity changes by at least touch_velocity_change_mps:
   // a pass flying past a player is not a touch.

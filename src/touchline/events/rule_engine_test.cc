@@ -94,13 +94,84 @@ TEST(RuleEngine, PassBetweenTeamMates) {
   EXPECT_NEAR(passes[0]->start_s, 1.0, 0.08);
   EXPECT_NEAR(passes[0]->end_s, 2.0, 0.08);
   EXPECT_GT(passes[0]->confidence, 0.5);
-  // Play starts with the first touch: a kick-off by rule (period start), and
-  // a carry by the receiver (the taker's touch is the set piece).
-  EXPECT_EQ(events.front().type, EventType::kKickOff);
+  // The data starts with the ball in H1's control away from the centre
+  // spot: open play (an excerpt from mid-match), no kick-off.
+  EXPECT_TRUE(OfType(events, EventType::kKickOff).empty());
   auto carries = OfType(events, EventType::kCarry);
   ASSERT_GE(carries.size(), 1u);
   EXPECT_EQ(carries.back()->player, "H2");
   EXPECT_TRUE(OfType(events, EventType::kRecovery).empty());
+}
+
+// Tracking from video: a camera that sees the pitch 20 px per metre across
+// and 6 px per metre in depth, players' boxes 36 px high (1.8 m: 20 px per
+// metre at their distance), and the ball's pitch position 4 m off in depth
+// (a broadcast calibration's depth error) while its image position is right.
+TrackingData SeenFromVideo(TrackingData d, double ball_depth_error_m) {
+  auto image = [](double x, double y, double h) {
+    return ImagePosition{400 + 20 * (x - 50), 200 + 6 * (y - 34), h};
+  };
+  for (auto& f : d.frames) {
+    for (auto& p : f.players) p.image = image(p.x_m, p.y_m, 36);
+    if (f.ball) {
+      f.ball->image = image(f.ball->x_m, f.ball->y_m, 0);
+      f.ball->y_m += ball_depth_error_m;
+    }
+  }
+  return d;
+}
+
+TEST(RuleEngine, KickOffAtThePeriodStartOnlyFromTheCentreSpot) {
+  Scene s;
+  s.Add("H1", TeamSide::kHome, PlayerRole::kOutfield, 52.5, 34);
+  s.Add("H2", TeamSide::kHome, PlayerRole::kOutfield, 45, 30);
+  s.Ball({{0, 52.5, 34}, {1, 52.5, 34}, {1.5, 45, 30}, {2.5, 45, 30}});
+  auto kickoffs = OfType(Detect(s), EventType::kKickOff);
+  ASSERT_EQ(kickoffs.size(), 1u);
+  EXPECT_EQ(kickoffs[0]->player, "H1");
+  EXPECT_GT(kickoffs[0]->confidence, 0.9);
+}
+
+TEST(RuleEngine, ControlFromVideoIsJudgedInTheImage) {
+  Scene s;
+  s.Add("H1", TeamSide::kHome, PlayerRole::kOutfield, 40, 34);
+  s.Add("H2", TeamSide::kHome, PlayerRole::kOutfield, 60, 34);
+  s.Add("A1", TeamSide::kAway, PlayerRole::kOutfield, 50, 20);
+  s.Ball({{0, 40, 34}, {1, 40, 34}, {2, 60, 34}, {3, 60, 34}});
+  const TrackingData video = SeenFromVideo(s.Build(), 4.0);
+  auto found = DetectEventsByRules(video, {});
+  ASSERT_TRUE(found) << found.error().ToString();
+  auto passes = OfType(found->events, EventType::kPass);
+  ASSERT_EQ(passes.size(), 1u);
+  EXPECT_EQ(passes[0]->player, "H1");
+  EXPECT_EQ(passes[0]->receiver, "H2");
+  EXPECT_NEAR(passes[0]->start_s, 1.0, 0.08);
+  EXPECT_NEAR(passes[0]->end_s, 2.0, 0.08);
+  // The same data judged on the pitch alone: the ball is 4 m from everyone.
+  RuleEngineOptions pitch_only;
+  pitch_only.image_control = false;
+  auto blind = DetectEventsByRules(video, pitch_only);
+  ASSERT_TRUE(blind) << blind.error().ToString();
+  EXPECT_EQ(blind->control_segments, 0);
+  EXPECT_TRUE(OfType(blind->events, EventType::kPass).empty());
+}
+
+TEST(RuleEngine, FlyByFromVideoIsNoTouch) {
+  // A pass from H1 to H2 flies 0.5 m past A1 at 30 m/s: in the image it is
+  // within reach of A1 but moving fast relative to him, with no kink.
+  Scene s;
+  s.Add("H1", TeamSide::kHome, PlayerRole::kOutfield, 40, 34);
+  s.Add("H2", TeamSide::kHome, PlayerRole::kOutfield, 70, 34);
+  s.Add("A1", TeamSide::kAway, PlayerRole::kOutfield, 55, 34.5);
+  s.Ball({{0, 40, 34}, {1, 40, 34}, {2, 70, 34}, {3, 70, 34}});
+  auto found = DetectEventsByRules(SeenFromVideo(s.Build(), 4.0), {});
+  ASSERT_TRUE(found) << found.error().ToString();
+  auto passes = OfType(found->events, EventType::kPass);
+  ASSERT_EQ(passes.size(), 1u);
+  EXPECT_EQ(passes[0]->receiver, "H2");
+  EXPECT_EQ(passes[0]->outcome, Outcome::kSuccess);
+  EXPECT_TRUE(OfType(found->events, EventType::kInterception).empty());
+  EXPECT_GT(found->flybys_rejected, 0);
 }
 
 TEST(RuleEngine, InterceptionAndFlyBy) {
@@ -181,9 +252,11 @@ TEST(RuleEngine, ShotGoalKickOff) {
   EXPECT_EQ(goals[0]->team, TeamSide::kHome);
   EXPECT_GT(goals[0]->start_s, shots[0]->start_s);
   auto kickoffs = OfType(events, EventType::kKickOff);
-  ASSERT_EQ(kickoffs.size(), 2u);  // Period start, then after the goal.
-  EXPECT_EQ(kickoffs[1]->team, TeamSide::kAway);
-  EXPECT_GT(kickoffs[1]->confidence, 0.9);  // At the centre spot.
+  // Only the one after the goal: the data starts in open play, H1 on the ball
+  // 16 m from goal.
+  ASSERT_EQ(kickoffs.size(), 1u);
+  EXPECT_EQ(kickoffs[0]->team, TeamSide::kAway);
+  EXPECT_GT(kickoffs[0]->confidence, 0.9);  // At the centre spot.
   EXPECT_TRUE(OfType(events, EventType::kBallOut).empty());
 }
 

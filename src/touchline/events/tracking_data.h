@@ -40,16 +40,29 @@ struct PlayerInfo {
   PlayerRole role = PlayerRole::kOutfield;
 };
 
+// Where an object was seen in the video image, for tracking derived from
+// video (Touchline's own tracks.csv; providers' tracking has none). The rule
+// engine judges who controls the ball here when the ball and the player both
+// have one: a broadcast calibration's depth error puts a ball that is at a
+// player's feet in the image metres from him on the pitch.
+struct ImagePosition {
+  double x_px = 0;  // Foot point (a player's box bottom centre; the ball's).
+  double y_px = 0;
+  double height_px = 0;  // Height of a player's box (0 for the ball).
+};
+
 struct PlayerState {
   int player = -1;  // Index into TrackingData::players.
   double x_m = 0;   // Pitch position (doc/concepts.md).
   double y_m = 0;
   double speed_mps = 0;  // Filled by ComputeSpeeds when the source has none.
+  std::optional<ImagePosition> image;
 };
 
 struct BallState {
   double x_m = 0;
   double y_m = 0;
+  std::optional<ImagePosition> image;
 };
 
 struct TrackingFrame {

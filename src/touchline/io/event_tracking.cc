@@ -427,14 +427,28 @@ Result<TrackingData> ParseTouchlineTracks(std::string_view text, std::string_vie
   data.pitch_width_m = options.pitch_width_m;
   std::map<frame_index_t, TrackingFrame> frames;
   std::map<track_id_t, int> player_index;
+  std::map<frame_index_t, std::pair<int, double>> ball_rank;
+  std::map<track_id_t, int> ball_track_rows;
+  for (const auto& r : rows)
+    if (r.role == Role::kBall && r.x_m && r.y_m) ++ball_track_rows[r.track_id];
   for (const auto& r : rows) {
     TrackingFrame& f = frames[r.frame];
     f.frame = r.frame;
     f.time_s = r.time_ms / 1000.0;
     if (!r.x_m || !r.y_m) continue;
     if (r.role == Role::kBall) {
-      // Several ball candidates in one frame: keep the most confident.
-      if (!f.ball) f.ball = events::BallState{*r.x_m, *r.y_m};
+      // Several ball candidates in one frame: keep the one of the ball track
+      // seen in the most frames (the ball, not a short-lived object by the
+      // touchline), then the most confident.
+      const std::pair<int, double> rank{ball_track_rows[r.track_id], r.confidence};
+      if (!f.ball || rank > ball_rank[r.frame]) {
+        f.ball = events::BallState{*r.x_m, *r.y_m, std::nullopt};
+        // Predicted boxes count (the ball tracker's estimate, as its pitch
+        // position is); rows without a box (zero size) have no image position.
+        if (r.box.w_px > 0 && r.box.h_px > 0)
+          f.ball->image = events::ImagePosition{r.foot_px.x, r.foot_px.y, 0};
+        ball_rank[r.frame] = rank;
+      }
       continue;
     }
     if (r.role != Role::kPlayer && r.role != Role::kGoalkeeper) continue;
@@ -447,7 +461,10 @@ Result<TrackingData> ParseTouchlineTracks(std::string_view text, std::string_vie
           r.team == "A" ? TeamSide::kHome : TeamSide::kAway,
           r.role == Role::kGoalkeeper ? PlayerRole::kGoalkeeper : PlayerRole::kOutfield});
     }
-    f.players.push_back({it->second, *r.x_m, *r.y_m, r.speed_mps.value_or(0)});
+    events::PlayerState state{it->second, *r.x_m, *r.y_m, r.speed_mps.value_or(0), std::nullopt};
+    if (r.box.w_px > 0 && r.box.h_px > 0)
+      state.image = events::ImagePosition{r.foot_px.x, r.foot_px.y, r.box.h_px};
+    f.players.push_back(state);
   }
   for (auto& [index, f] : frames) data.frames.push_back(std::move(f));
   if (data.frames.empty()) return ParseError(data.source + ": no rows");

@@ -184,6 +184,37 @@ TEST(TouchlineTracks, NominalAndInvalid) {
   EXPECT_FALSE(ParseTouchlineTracks(header + rows, "tracks.csv", o));
 }
 
+TEST(TouchlineTracks, ImagePositionsForTheRules) {
+  // Columns: frame,time_ms,track_id,role,team,bbox x,y,w,h,foot x,y,x_m,y_m,speed,visible,interpolated,confidence.
+  const std::string header = FormatTrackingCsvHeader() + "\n";
+  const std::string rows =
+      "0,0,1,player,A,100,50,12,36,106,86,40,34,,1,0,0.9\n"
+      "0,0,8,ball,,200,80,4,4,202,84,50,30,,1,0,0.3\n"
+      "0,0,9,ball,,300,90,4,4,302,94,52,31,,1,0,0.6\n"  // More confident, a track of 1 row.
+      "1,40,8,ball,,202,80,4,4,204,84,50.1,30,,1,0,0.3\n"
+      "1,40,1,player,A,0,0,0,0,106,86,40.1,34,,0,1,0.5\n"  // Filled in: no box.
+      "2,80,11,ball,,300,90,4,4,302,94,52,31,,1,0,0.6\n"
+      "2,80,10,ball,,300,90,4,4,302,94,53,31,,1,0,0.7\n";  // Tied tracks: the confident one.
+  auto d = ParseTouchlineTracks(header + rows, "tracks.csv");
+  ASSERT_TRUE(d) << d.error().ToString();
+  ASSERT_EQ(d->frames.size(), 3u);
+  const auto& p0 = d->frames[0].players.at(0);
+  ASSERT_TRUE(p0.image);
+  EXPECT_DOUBLE_EQ(p0.image->x_px, 106);
+  EXPECT_DOUBLE_EQ(p0.image->y_px, 86);
+  EXPECT_DOUBLE_EQ(p0.image->height_px, 36);
+  // Frame 0: the ball of the longer track (8: 2 rows) beats a more confident
+  // one-row candidate; frame 2: two candidates of tracks as long, the more
+  // confident one.
+  ASSERT_TRUE(d->frames[0].ball);
+  EXPECT_DOUBLE_EQ(d->frames[0].ball->x_m, 50);
+  ASSERT_TRUE(d->frames[0].ball->image);
+  EXPECT_DOUBLE_EQ(d->frames[0].ball->image->x_px, 202);
+  ASSERT_TRUE(d->frames[2].ball);
+  EXPECT_DOUBLE_EQ(d->frames[2].ball->x_m, 53);
+  EXPECT_FALSE(d->frames[1].players.at(0).image);  // A row without a box has no image position.
+}
+
 TEST(TrackingFormat, SniffAndNames) {
   const auto dir = testing::RequireData("metrica-tracking-game3-excerpt");
   EXPECT_EQ(SniffTrackingFormat(dir / "tracking.txt").value(), TrackingFormat::kMetricaEpts);
