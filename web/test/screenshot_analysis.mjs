@@ -5,24 +5,30 @@
 // written next to the inputs).
 // With --zoom X,Y,W,H (video pixels) the picture is only that part of the
 // video, at three times the screen's resolution (far-side players are small).
+// With --events the analyze folder's events.json is imported first as the
+// analyst `auto` (`tags import --format touchline-events`), so the timeline
+// shows the detector's lane.
 // usage: TOUCHLINE_BIN=build/src/touchline/exe/touchline \
-//   node web/test/screenshot_analysis.mjs VIDEO ANALYZE_DIR OUT.png [FRAME] [--skeletons] [--zoom X,Y,W,H]
+//   node web/test/screenshot_analysis.mjs VIDEO ANALYZE_DIR OUT.png [FRAME] [--skeletons] [--events] [--zoom X,Y,W,H]
+import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import * as h from './helpers.mjs';
 
 const args = process.argv.slice(2);
 const skeletons = args.includes('--skeletons');
+const withEvents = args.includes('--events');
 const zoomAt = args.indexOf('--zoom');
 const zoom = zoomAt >= 0 ? (args[zoomAt + 1] || '').split(',').map(Number) : null;
-const positional = args.filter((a, i) => a !== '--skeletons' && (zoomAt < 0 || (i !== zoomAt && i !== zoomAt + 1)));
+const positional = args.filter((a, i) => a !== '--skeletons' && a !== '--events' && (zoomAt < 0 || (i !== zoomAt && i !== zoomAt + 1)));
 const [video, analysis, outPng, frameArg] = positional;
 if (!video || !analysis || !outPng || (zoom && (zoom.length !== 4 || !zoom.every((v) => Number.isFinite(v)) || zoom[2] <= 0 || zoom[3] <= 0))) {
-  console.error('usage: node web/test/screenshot_analysis.mjs VIDEO ANALYZE_DIR OUT.png [FRAME] [--skeletons] [--zoom X,Y,W,H]');
+  console.error('usage: node web/test/screenshot_analysis.mjs VIDEO ANALYZE_DIR OUT.png [FRAME] [--skeletons] [--events] [--zoom X,Y,W,H]');
   process.exit(2);
 }
 const required = [['video', video], ['analyze folder', path.join(analysis, 'tracks.csv')]];
 if (skeletons) required.push(['pose.csv (touchline analyze --pose)', path.join(analysis, 'pose.csv')]);
+if (withEvents) required.push(['events.json (touchline analyze or touchline events)', path.join(analysis, 'events.json')]);
 for (const [what, p] of required) {
   if (!fs.existsSync(p)) {
     console.error(`error: ${what} not found: ${p}`);
@@ -39,8 +45,19 @@ for (const f of fs.readdirSync(analysis)) {
   if (f.endsWith('.csv') || f.endsWith('.json')) fs.copyFileSync(path.join(analysis, f), path.join(media, stem, f));
 }
 const token = 'analysis-shot-0123456789ab';
-const server = await h.startServer({ db: path.join(dir, 'tags.db'), media, token });
-const match = (await h.api(server, token, 'POST', '/api/matches', { name: stem, video_path: path.basename(video) })).json;
+const db = path.join(dir, 'tags.db');
+if (withEvents) {
+  for (const cmd of [['tags', 'match', 'add', '--db', db, '--id', stem, '--video', path.basename(video)],
+    ['tags', 'import', '--db', db, '--match', stem, '--format', 'touchline-events', '--file', path.join(analysis, 'events.json')]]) {
+    const r = spawnSync(h.touchlineBinary(), cmd, { encoding: 'utf8' });
+    if (r.status !== 0) { console.error(`error: touchline ${cmd.join(' ')}: ${r.stderr}`); process.exit(1); }
+    if (cmd[1] === 'import') console.log(r.stdout.trim());
+  }
+}
+const server = await h.startServer({ db, media, token });
+const match = withEvents
+  ? (await h.api(server, token, 'GET', '/api/matches')).json.matches.find((m) => m.name === stem)
+  : (await h.api(server, token, 'POST', '/api/matches', { name: stem, video_path: path.basename(video) })).json;
 const browser = await h.launchBrowser();
 try {
   const { page } = await h.openUi(browser, server, token, 'analyst', { matchId: match.id, deviceScaleFactor: zoom ? 3 : 1 });
