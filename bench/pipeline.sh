@@ -61,7 +61,8 @@ for clip in ("dfl", "hd"):
     cmp = get(clip, "strided vs every frame")
     print(f"{clip}: realtime factor decode {dec['realtime_factor']:.2f}, detection 10 Hz {d10['realtime_factor']:.2f} "
           f"(every frame {dall['realtime_factor']:.2f}), pipeline 10 Hz {a10['realtime_factor']:.2f} "
-          f"(every frame {a0['realtime_factor']:.2f}; speed-up x{a10['realtime_factor'] / a0['realtime_factor']:.2f}); "
+          f"(every frame {a0['realtime_factor']:.2f}; speed-up x{a10['realtime_factor'] / a0['realtime_factor']:.2f}), "
+          f"detection_hz {a10['detection_hz']:.2f}, rows {a10['rows']} (every frame {a0['rows']}); "
           f"rows {cmp['rows_ratio']:.3f} of every-frame, median position diff {cmp['median_position_diff_m']} m, "
           f"identity switches {cmp['identity_switches']}")
 live = get("p720", "analyze realtime --live")

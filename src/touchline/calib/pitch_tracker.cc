@@ -313,18 +313,35 @@ PitchTrackState PitchTracker::Finish(const cv::Mat& bgr, const Homography& h,
     last_ = h;
     return state;
   }
-  const cv::Mat dist = LineDistanceMap(DetectPitchLinePixels(bgr, players, options_.lines));
+  // The lines are found and the homography pulled onto them at the working
+  // scale (the line options and gates are in working px; a 1080p frame
+  // costs a quarter); the alignment band stays in full-frame px.
+  cv::Mat view = bgr;
+  std::vector<Box> view_players = players;
+  Homography view_h = h;
+  const cv::Matx33d s(scale_, 0, 0, 0, scale_, 0, 0, 0, 1);
+  if (scale_ < 1.0) {
+    cv::resize(bgr, view, cv::Size(), scale_, scale_, cv::INTER_AREA);
+    for (Box& b : view_players)
+      b = Box{b.x_px * scale_, b.y_px * scale_, b.w_px * scale_, b.h_px * scale_};
+    if (auto scaled = Homography::FromImageFromPitch(s * h.image_from_pitch)) view_h = *scaled;
+  }
+  const double band_px = options_.alignment_band_px * scale_;
+  const cv::Mat dist = LineDistanceMap(DetectPitchLinePixels(view, view_players, options_.lines));
   Homography best = h;
-  state.alignment = AlignmentScore(dist, pitch_, h, players, options_.alignment_band_px,
-                                   options_.sample_spacing_m);
+  state.alignment =
+      AlignmentScore(dist, pitch_, view_h, view_players, band_px, options_.sample_spacing_m);
   if (options_.refine_with_lines) {
-    if (auto refined = RefineHomographyToLines(dist, pitch_, h, players, options_)) {
-      const auto a = AlignmentScore(dist, pitch_, *refined, players, options_.alignment_band_px,
-                                    options_.sample_spacing_m);
+    if (auto refined = RefineHomographyToLines(dist, pitch_, view_h, view_players, options_)) {
+      const auto a =
+          AlignmentScore(dist, pitch_, *refined, view_players, band_px, options_.sample_spacing_m);
       if (a && (!state.alignment || *a >= *state.alignment)) {
-        best = *refined;
-        state.alignment = a;
-        state.refined = true;
+        const cv::Matx33d s_inv(1 / scale_, 0, 0, 0, 1 / scale_, 0, 0, 0, 1);
+        if (auto full = Homography::FromImageFromPitch(s_inv * refined->image_from_pitch)) {
+          best = *full;
+          state.alignment = a;
+          state.refined = true;
+        }
       }
     }
   }
@@ -337,7 +354,7 @@ PitchTrackState PitchTracker::Finish(const cv::Mat& bgr, const Homography& h,
 }
 
 Result<PitchTrackState> PitchTracker::Anchor(const cv::Mat& bgr, const Homography& homography,
-                                             const std::vector<Box>& players) {
+                                             const std::vector<Box>& players, bool use_lines) {
   TL_RETURN_IF_ERROR(options_.Validate());
   if (bgr.empty() || bgr.type() != CV_8UC3) {
     return InvalidArgument("pitch tracker: the anchor frame must be a non-empty BGR image");
@@ -345,7 +362,8 @@ Result<PitchTrackState> PitchTracker::Anchor(const cv::Mat& bgr, const Homograph
   frame_size_ = bgr.size();
   scale_ = std::min(1.0, static_cast<double>(options_.working_width_px) / bgr.cols);
   previous_gray_ = WorkingGray(bgr, scale_);
-  return Finish(bgr, homography, players, /*tracked=*/true, 0);
+  if (!use_lines) last_alignment_.reset();
+  return Finish(bgr, homography, players, /*tracked=*/true, 0, use_lines);
 }
 
 Result<PitchTrackState> PitchTracker::Track(const cv::Mat& bgr, const std::vector<Box>& players,
@@ -412,7 +430,9 @@ Result<PitchTrackState> PitchTracker::Track(const cv::Mat& bgr, const std::vecto
   const cv::Matx33d full = s_inv * cv::Matx33d(motion) * s;
   auto moved = Homography::FromImageFromPitch(full * current_->image_from_pitch);
   if (!moved) return Finish(bgr, *current_, players, /*tracked=*/false, inliers);
-  return Finish(bgr, *moved, players, /*tracked=*/true, inliers, use_lines);
+  PitchTrackState state = Finish(bgr, *moved, players, /*tracked=*/true, inliers, use_lines);
+  state.image_from_previous = full;
+  return state;
 }
 
 }  // namespace touchline

@@ -127,6 +127,10 @@ struct PitchTrackState {
   int flow_inliers = 0;  // RANSAC inliers of the frame-to-frame fit.
   std::optional<double> alignment;  // Quality figure, 0..1 (see AlignmentScore).
   bool valid = false;               // homography && tracked && alignment >= min_valid_alignment.
+  // The camera's image motion from the previous frame to this one (full-
+  // frame pixels, the RANSAC fit of the flow) when it was tracked by flow;
+  // the track stage reuses it instead of estimating the motion again.
+  std::optional<cv::Matx33d> image_from_previous;
 };
 
 // State: the previous frame and its homography.
@@ -136,8 +140,10 @@ class PitchTracker {
 
   // Sets the calibration of `bgr` (the anchor): the next Track() calls
   // propagate from it. Returns the anchor frame's state (alignment included).
+  // `use_lines` false: no line detection on the anchor frame (no alignment
+  // score, so not valid), for following the camera by flow alone.
   Result<PitchTrackState> Anchor(const cv::Mat& bgr, const Homography& homography,
-                                 const std::vector<Box>& players = {});
+                                 const std::vector<Box>& players = {}, bool use_lines = true);
   // Propagates the calibration to the next frame. Without an anchor (never
   // set, or after Reset) it returns a state without homography. Errors for
   // an empty frame or a frame whose size differs from the anchor's.

@@ -194,5 +194,49 @@ TEST(PitchTracker, NominalRealClipAgainstSecondLabel) {
   EXPECT_LT(sum / check.size(), 4.0);
 }
 
+// A 1080p frame is worked at 960 px wide: the lines are found and the
+// homography pulled onto them there, and the result is in full-frame px.
+// An anchor 14 px off is pulled back onto the drawn markings, the camera
+// is followed with line steps, and the alignment (a full-frame band) stays
+// high.
+TEST(PitchTracker, LinesOfALargeFrameAtTheWorkingScale) {
+  const cv::Size big(1920, 1080);
+  auto camera = [&](double t) {
+    return BroadcastHomography({52.5, 68 + 40, -30}, {25 + 10 * t, 34}, 1800, big);
+  };
+  auto mean_px = [&](const Homography& a, const Homography& b) {
+    const auto markings = SampleMarkings(DefaultPitchModel(), 2.0);
+    double sum = 0;
+    int n = 0;
+    for (const auto& m : *markings) {
+      for (const auto& p : m.points_m) {
+        const auto qa = ProjectToImage(a, p), qb = ProjectToImage(b, p);
+        if (!qa || !qb || qa->x < 0 || qa->y < 0 || qa->x > big.width || qa->y > big.height)
+          continue;
+        sum += cv::norm(*qa - *qb);
+        ++n;
+      }
+    }
+    return n ? sum / n : 1e9;
+  };
+  const cv::Mat texture = MakePitchTexture(DefaultPitchModel());
+  const cv::Matx33d shift(1, 0, 10, 0, 1, 10, 0, 0, 1);
+  const auto wrong = Homography::FromImageFromPitch(shift * camera(0).image_from_pitch);
+  ASSERT_TRUE(wrong);
+  PitchTracker tracker(DefaultPitchModel());
+  auto s = tracker.Anchor(RenderPitchView(texture, DefaultPitchModel(), camera(0), big), *wrong);
+  ASSERT_TRUE(s) << s.error().ToString();
+  EXPECT_TRUE(s->refined);
+  EXPECT_LT(mean_px(*s->homography, camera(0)), 3.0);
+  for (int i = 1; i <= 4; ++i) {
+    const double t = i / 4.0;
+    s = tracker.Track(RenderPitchView(texture, DefaultPitchModel(), camera(t), big), {}, true);
+    ASSERT_TRUE(s) << s.error().ToString();
+    EXPECT_TRUE(s->valid) << i;
+    EXPECT_GT(*s->alignment, 0.8) << i;
+    EXPECT_LT(mean_px(*s->homography, camera(t)), 3.0) << i;
+  }
+}
+
 }  // namespace
 }  // namespace touchline

@@ -171,8 +171,14 @@ Status RunOnline(const AnalyzeOptions& o, const StopFlag* stop, AnalyzeSummary& 
   FramePolicy policy(PolicyOptions(o, given.has_value()));
   TL_RETURN_IF_ERROR(policy.options().Validate());
   CarryStage carry(o.carry);
-  CalibrateStage calibrate(pitch, given,
-                           CalibrateStageOptions{o.pitch_tracker, o.line_calibration});
+  CalibrateStageOptions calibrate_options;
+  calibrate_options.pitch_tracker = o.pitch_tracker;
+  calibrate_options.line_calibration = o.line_calibration;
+  // Real time: the image calibration (a second or more) runs in a background
+  // thread, never on a frame's path; post-match keeps it on the frame that
+  // needs it (calibrate_stage.h).
+  calibrate_options.background = realtime;
+  CalibrateStage calibrate(pitch, given, calibrate_options);
   TL_ASSIGN_OR_RETURN(auto track, TrackStage::Create(TrackOptions(o)));
   const TeamStageOptions team_options = TeamOptions(o, pitch);
   TL_RETURN_IF_ERROR(team_options.Validate());
@@ -360,6 +366,15 @@ Status RunPasses(AnalyzeOptions o, const StopFlag* stop, AnalyzeSummary& summary
   TL_RETURN_IF_ERROR(EnsureDirectory(dir));
   const double t_start = MonotonicSeconds();
 
+  if (o.input_size_default && !realtime) {
+    // A video smaller than the post-match input is not scaled up.
+    FrameSourceOptions probe_options;
+    probe_options.uri = o.video;
+    probe_options.log_warnings = false;
+    if (auto probe = FrameSource::Create(probe_options)) {
+      o.FitInputToFrame((*probe)->Info().width_px, (*probe)->Info().height_px);
+    }
+  }
   OnlineResult online;
   TL_RETURN_IF_ERROR(RunOnline(o, stop, summary, &online));
   if (summary.frames == 0) {

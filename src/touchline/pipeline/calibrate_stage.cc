@@ -1,6 +1,13 @@
 #include "touchline/pipeline/calibrate_stage.h"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <thread>
 
 #include "touchline/calib/calibration_file.h"
 #include "touchline/calib/image_calibration.h"
@@ -9,6 +16,8 @@
 namespace touchline {
 
 Status CalibrateStageOptions::Validate() const {
+  if (handover_frames < 0)
+    return InvalidArgument("analyze: calibration handover_frames must be >= 0");
   TL_RETURN_IF_ERROR(pitch_tracker.Validate());
   return line_calibration.Validate();
 }
@@ -29,6 +38,45 @@ Result<GivenCalibration> LoadGivenCalibration(const std::string& path, int width
   return GivenCalibration{calib.homography, std::move(pitch)};
 }
 
+cv::Matx23d AffineFromHomography(const cv::Matx33d& h, cv::Size image_size) {
+  // Normal equations of x' = A x + t over the grid: one 3x3 system per row.
+  constexpr int kSteps = 5;
+  cv::Matx33d ata = cv::Matx33d::zeros();
+  cv::Vec3d atx(0, 0, 0), aty(0, 0, 0);
+  for (int i = 0; i < kSteps; ++i) {
+    for (int j = 0; j < kSteps; ++j) {
+      const double x = image_size.width * i / (kSteps - 1.0);
+      const double y = image_size.height * j / (kSteps - 1.0);
+      const cv::Vec3d p = h * cv::Vec3d(x, y, 1);
+      if (std::abs(p[2]) < 1e-12) continue;
+      const cv::Vec3d a(x, y, 1);
+      ata += a * a.t();
+      atx += a * (p[0] / p[2]);
+      aty += a * (p[1] / p[2]);
+    }
+  }
+  cv::Vec3d rx, ry;
+  if (!cv::solve(ata, atx, rx, cv::DECOMP_CHOLESKY) ||
+      !cv::solve(ata, aty, ry, cv::DECOMP_CHOLESKY)) {
+    return cv::Matx23d(1, 0, 0, 0, 1, 0);
+  }
+  return cv::Matx23d(rx[0], rx[1], rx[2], ry[0], ry[1], ry[2]);
+}
+
+struct CalibrateStage::Background {
+  ~Background() {
+    if (thread.joinable()) thread.join();
+  }
+  long long frames_since_start = 0;
+  std::optional<PitchTracker> scout;
+  cv::Matx33d motion = cv::Matx33d::eye();  // Image motion since the start frame.
+  bool scout_lost = false;
+  bool abandoned = false;  // A cut, or calibrated otherwise: the result is dropped.
+  std::thread thread;
+  std::atomic<bool> done{false};
+  std::optional<Result<Homography>> result;  // Written by the thread before `done`.
+};
+
 CalibrateStage::CalibrateStage(PitchModel pitch, std::optional<Homography> given,
                                const CalibrateStageOptions& options)
     : pitch_(pitch),
@@ -36,21 +84,137 @@ CalibrateStage::CalibrateStage(PitchModel pitch, std::optional<Homography> given
       options_(options),
       tracker_(std::move(pitch), options.pitch_tracker) {}
 
-Result<Homography> CalibrateStage::CalibrateFromPitchLines(const FrameWork& work,
-                                                           const std::vector<Box>& people) {
-  // The pitch-landmark model first (any camera), the line search when the
-  // model's result is refused (calib/image_calibration.h).
-  ImageCalibrationOptions image;
-  image.lines = options_.line_calibration;
-  TL_ASSIGN_OR_RETURN(ImageCalibration found,
-                      CalibrateFromImage(work.frame.image, pitch_, people, image));
+CalibrateStage::~CalibrateStage() = default;
+
+void CalibrateStage::OnCut() {
+  tracker_.Reset();
+  if (background_) background_->abandoned = true;
+}
+
+namespace {
+
+constexpr int kBackgroundNice = 10;
+
+// The pitch-landmark model first (any camera), the line search when the
+// model's result is refused (calib/image_calibration.h). Thread-safe: it
+// reads only its arguments.
+Result<Homography> CalibrateImage(const cv::Mat& image, long long frame, const PitchModel& pitch,
+                                  const std::vector<Box>& people,
+                                  const LineCalibrationOptions& lines) {
+  ImageCalibrationOptions options;
+  options.lines = lines;
+  TL_ASSIGN_OR_RETURN(ImageCalibration found, CalibrateFromImage(image, pitch, people, options));
   LogInfo(
       "frame {}: calibrated from the {} (landmarks {}, inliers {}, line precision {:.2f}, quality "
       "{:.2f})",
-      work.frame.index,
-      found.source == ImageCalibrationMethod::kLines ? "pitch lines" : "landmark model",
+      frame, found.source == ImageCalibrationMethod::kLines ? "pitch lines" : "landmark model",
       found.landmarks, found.landmark_inliers, found.precision, found.quality);
   return found.homography;
+}
+
+}  // namespace
+
+Result<Homography> CalibrateStage::CalibrateFromPitchLines(const FrameWork& work,
+                                                           const std::vector<Box>& people) {
+  return CalibrateImage(work.frame.image, work.frame.index, pitch_, people,
+                        options_.line_calibration);
+}
+
+Status CalibrateStage::HandOver(FrameWork& work, const std::vector<Box>& people,
+                                Result<Homography> found) {
+  work.calibration_step = CalibrationStep::kFromLines;
+  if (!found) {
+    LogDebug("frame {}: {}", work.frame.index, found.error().message);
+    return OkStatus();
+  }
+  // The homography of the start frame, carried along the camera's motion
+  // since (when the flow kept it) to this frame; the anchor's line
+  // re-anchoring takes out what the flow missed.
+  Homography now = *found;
+  if (!background_->scout_lost) {
+    if (auto moved = Homography::FromImageFromPitch(background_->motion * found->image_from_pitch))
+      now = *moved;
+  }
+  TL_ASSIGN_OR_RETURN(work.calibration, tracker_.Anchor(work.frame.image, now, people));
+  if (work.calibration.valid) {
+    ++line_calibrations_;
+  } else {
+    tracker_.Reset();
+  }
+  return OkStatus();
+}
+
+Status CalibrateStage::TryLinesInBackground(FrameWork& work, const std::vector<Box>& people) {
+  // A finished run that is no longer wanted goes (a deterministic hand-over
+  // waits for it, so that the next start does not depend on timing).
+  if (background_ && background_->abandoned &&
+      (background_->done.load() || options_.handover_frames > 0)) {
+    background_.reset();
+  }
+  if (work.calibration.valid) {
+    // Calibrated otherwise (the last homography): a run in flight is moot.
+    if (background_) background_->abandoned = true;
+    start_pending_ = false;
+    return OkStatus();
+  }
+  if (background_ && !background_->abandoned) {
+    Background& b = *background_;
+    ++b.frames_since_start;
+    if (!b.scout_lost) {
+      auto followed = b.scout->Track(work.frame.image, people, /*use_lines=*/false);
+      if (!followed) return std::unexpected(followed.error());
+      if (followed->tracked && followed->homography) {
+        b.motion = followed->homography->image_from_pitch;
+      } else {
+        b.scout_lost = true;
+      }
+    }
+    const bool due = options_.handover_frames > 0 ? b.frames_since_start >= options_.handover_frames
+                                                  : b.done.load();
+    if (!due) {
+      work.calibration_step = CalibrationStep::kLastFailed;
+      return OkStatus();
+    }
+    b.thread.join();  // Done, or (deterministic hand-over) wait for it.
+    Result<Homography> found = std::move(*b.result);
+    TL_RETURN_IF_ERROR(HandOver(work, people, std::move(found)));
+    background_.reset();
+    return OkStatus();
+  }
+  // Nothing in flight. A try that fell due while an abandoned run still
+  // held the thread starts as soon as the thread is free.
+  if (work.plan.try_lines) start_pending_ = true;
+  if (!start_pending_ || background_) {
+    work.calibration_step = CalibrationStep::kLastFailed;
+    return OkStatus();
+  }
+  start_pending_ = false;
+  work.calibration_step = CalibrationStep::kFromLines;
+  ++line_tries_;
+  auto b = std::make_unique<Background>();
+  // The scout only chains the flow until the hand-over, whose anchoring
+  // re-anchors on the lines at full working size: half the working width
+  // and fewer features keep its per-frame cost small.
+  PitchTrackerOptions scout_options = options_.pitch_tracker;
+  scout_options.working_width_px = std::max(160, scout_options.working_width_px / 2);
+  scout_options.max_features =
+      std::max(scout_options.min_inliers * 4, scout_options.max_features / 2);
+  b->scout.emplace(pitch_, scout_options);
+  // Anchored on the identity: the scout's homography is the image motion
+  // since this frame.
+  auto anchored = b->scout->Anchor(work.frame.image, Homography{}, people, /*use_lines=*/false);
+  if (!anchored) return std::unexpected(anchored.error());
+  Background* raw = b.get();
+  b->thread = std::thread([raw, image = work.frame.image.clone(), frame = work.frame.index,
+                           pitch = pitch_, people, lines = options_.line_calibration] {
+    // Below the pipeline's threads: on a busy machine the frames keep the
+    // cores and the calibration takes what is left (Linux: a thread's nice).
+    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kBackgroundNice);
+    raw->result.emplace(CalibrateImage(image, frame, pitch, people, lines));
+    raw->done.store(true);
+  });
+  background_ = std::move(b);
+  return OkStatus();
 }
 
 Status CalibrateStage::TryLast(FrameWork& work, const std::vector<Box>& people) {
@@ -94,6 +258,7 @@ Status CalibrateStage::Process(FrameWork& work) {
   const FramePlan& plan = work.plan;
   work.calibration = PitchTrackState{};
   work.calibration_step = CalibrationStep::kNone;
+  work.camera_motion.reset();
   if (plan.drop_calibration) tracker_.Reset();  // Misaligned for too long.
   if (plan.anchor_given && given_) {
     TL_ASSIGN_OR_RETURN(work.calibration, tracker_.Anchor(work.frame.image, *given_, people));
@@ -102,6 +267,17 @@ Status CalibrateStage::Process(FrameWork& work) {
     TL_ASSIGN_OR_RETURN(work.calibration,
                         tracker_.Track(work.frame.image, people, plan.refine_lines));
     work.calibration_step = CalibrationStep::kTracked;
+    // The flow fit is the camera motion: the track stage need not estimate
+    // it again.
+    if (work.calibration.image_from_previous) {
+      work.camera_motion =
+          AffineFromHomography(*work.calibration.image_from_previous, work.frame.image.size());
+    }
+  } else if (options_.background) {
+    // The last homography (cheap) on this frame; the image calibration in
+    // the background, its result handed over on a later frame.
+    TL_RETURN_IF_ERROR(TryLast(work, people));
+    TL_RETURN_IF_ERROR(TryLinesInBackground(work, people));
   } else if (plan.lines_first) {
     TL_RETURN_IF_ERROR(TryLines(work, people));
     TL_RETURN_IF_ERROR(TryLast(work, people));

@@ -7,6 +7,7 @@
 // policy's (frame_policy.h); this stage carries it out.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -21,6 +22,19 @@ namespace touchline {
 struct CalibrateStageOptions {
   PitchTrackerOptions pitch_tracker;
   LineCalibrationOptions line_calibration;
+  // Run the calibration from the image (landmark model, line search: about
+  // a second, more at 720p+ or under load) in a background thread instead
+  // of on the frame that needs it (real time: the per-frame path keeps its
+  // latency budget). While it runs the frames stay uncalibrated and the
+  // camera is followed by flow from the frame it was started on; its
+  // homography is carried along that flow to the frame it is handed over
+  // on and anchored there (line re-anchoring included).
+  bool background = false;
+  // With background: hand the result over exactly this many frames after
+  // the frame it was started on, waiting for it if need be (deterministic:
+  // the same frames get the same calibration on every run); 0 = on the
+  // first frame after it is done, never waiting (real time).
+  int handover_frames = 0;
   Status Validate() const;
 };
 
@@ -33,19 +47,31 @@ struct GivenCalibration {
 Result<GivenCalibration> LoadGivenCalibration(const std::string& path, int width_px, int height_px,
                                               const std::string& video);
 
+// The affine map closest (least squares over a 5x5 grid of points spanning
+// the image) to an image-to-image homography: the camera motion the player
+// tracker takes (track/tracker.h), from the pitch tracker's flow fit.
+cv::Matx23d AffineFromHomography(const cv::Matx33d& image_from_previous, cv::Size image_size);
+
 class CalibrateStage : public Stage {
  public:
   // `given`: the calibration of the first frame, if any.
   CalibrateStage(PitchModel pitch, std::optional<Homography> given,
                  const CalibrateStageOptions& options);
+  ~CalibrateStage() override;
   std::string_view Name() const override { return "calibrate"; }
   // Sets work.calibration, work.calibration_step and, when valid,
-  // work.homography and work.region.
+  // work.homography and work.region; when the pitch tracker followed the
+  // camera by flow, also work.camera_motion (AffineFromHomography of its
+  // frame-to-frame fit), which the track stage then uses as it is.
   Status Process(FrameWork& work) override;
   // Forgets the calibration (the next shot is calibrated from its lines
   // first); the last homography stays as a starting guess.
-  void OnCut() override { tracker_.Reset(); }
+  // A background calibration still running belongs to the previous shot:
+  // its result is dropped.
+  void OnCut() override;
 
+  // Calibrations from the image tried (in the background: started) and
+  // accepted.
   int line_tries() const { return line_tries_; }
   int line_calibrations() const { return line_calibrations_; }
   long long calibrated_frames() const { return calibrated_frames_; }
@@ -53,6 +79,10 @@ class CalibrateStage : public Stage {
  private:
   Status TryLast(FrameWork& work, const std::vector<Box>& people);
   Status TryLines(FrameWork& work, const std::vector<Box>& people);
+  // Background calibration: start it, follow the camera while it runs,
+  // hand its result over (CalibrateStageOptions::background).
+  Status TryLinesInBackground(FrameWork& work, const std::vector<Box>& people);
+  Status HandOver(FrameWork& work, const std::vector<Box>& people, Result<Homography> found);
   // The calibration of one frame from nothing but its pitch lines (the
   // calib/ entry point this stage uses; a model-based calibrator slots in
   // here).
@@ -62,6 +92,13 @@ class CalibrateStage : public Stage {
   std::optional<Homography> given_;
   CalibrateStageOptions options_;
   PitchTracker tracker_;
+  // The background calibration in flight: the frame it was started on, the
+  // camera followed from there by flow (`scout_`, anchored on the identity,
+  // so its homography is the image motion since that frame; `scout_lost_`
+  // when the flow lost it), and the thread.
+  struct Background;
+  std::unique_ptr<Background> background_;
+  bool start_pending_ = false;
   int line_tries_ = 0;
   int line_calibrations_ = 0;
   long long calibrated_frames_ = 0;

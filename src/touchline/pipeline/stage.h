@@ -83,7 +83,8 @@ struct FrameWork {
   CalibrationStep calibration_step = CalibrationStep::kNone;
   std::optional<Homography> homography;
   std::optional<ValidityRegion> region;
-  // Image motion since the previous frame (track stage), when estimated.
+  // Image motion since the previous frame, when estimated: by the calibrate
+  // stage (the pitch tracker's flow) while calibrated, else by the track stage.
   std::optional<cv::Matx23d> camera_motion;
   // Rows of this frame (track, team and ball stages), and for each player
   // row the index into `people` of its detection.

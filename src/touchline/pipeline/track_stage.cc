@@ -29,8 +29,12 @@ void TrackStage::OnCut() {
 
 Status TrackStage::Process(FrameWork& work) {
   const Frame& frame = work.frame;
-  work.camera_motion.reset();
-  {
+  if (work.camera_motion) {
+    // Given by the calibrate stage (the pitch tracker's flow). The own
+    // estimator forgets its frame: after a stretch of given motion it starts
+    // again from the next frame it sees (one frame without compensation).
+    motion_.Reset();
+  } else {
     auto m = motion_.Process(frame.image, work.PeopleBoxes());
     if (m && m->valid) work.camera_motion = m->image_from_previous;
   }

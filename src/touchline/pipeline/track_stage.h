@@ -1,7 +1,8 @@
 // Track stage: people boxes into player tracks. The camera motion since the
-// previous frame (track/camera_motion.h) moves the tracks' Kalman
-// predictions, the tracker (SORT or ByteTrack, track/tracker.h) associates
-// the frame's boxes (detections, or boxes carried by flow), and every
+// previous frame moves the tracks' Kalman predictions: the pitch tracker's
+// flow fit when the calibrate stage followed the camera (work.camera_motion
+// set), else estimated here (track/camera_motion.h); the tracker (SORT or ByteTrack,
+// track/tracker.h) associates the frame's boxes (detections, or boxes carried by flow), and every
 // confirmed, matched track gives a row: the matched box (not the Kalman
 // estimate, which lags behind a player who changes pace), its foot point
 // and, when calibrated and inside the visible part of the pitch, its pitch
@@ -33,7 +34,7 @@ class TrackStage : public Stage {
  public:
   static Result<std::unique_ptr<TrackStage>> Create(const TrackStageOptions& options);
   std::string_view Name() const override { return "track"; }
-  // Sets work.camera_motion, work.rows (players: role and team unknown
+  // Sets work.camera_motion (unless given), work.rows (players: role and team unknown
   // until the team stage), work.row_person, work.removed_tracks.
   Status Process(FrameWork& work) override;
   // Forgets every track, the camera motion and the speeds; ids keep counting.

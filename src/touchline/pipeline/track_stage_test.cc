@@ -100,5 +100,41 @@ TEST(TrackStage, InvalidInputNamesTheField) {
   EXPECT_NE(o.Validate().error().message.find("smoothing_window_ms"), std::string::npos);
 }
 
+TEST(TrackStage, AGivenCameraMotionMovesThePredictionsAndIsKept) {
+  // The camera pans: every box moves 25 px left per frame, more than a box
+  // is wide, on a textureless image (the stage's own estimate finds
+  // nothing). With the motion given (the calibrate stage's flow fit) the
+  // three players keep one identity each, in every frame; without it they
+  // do not.
+  auto run = [](bool give_motion) {
+    auto stage = TrackStage::Create(TrackStageOptions{});
+    EXPECT_TRUE(stage);
+    std::set<track_id_t> ids;
+    size_t rows = 0;
+    for (int f = 0; f < 12; ++f) {
+      FrameWork w = Frame(0, Camera());
+      w.frame.index = f;
+      w.frame.time_ms = f * 40.0;
+      w.homography.reset();
+      w.region.reset();
+      for (auto& p : w.people) p.box.x_px -= 25.0 * f;
+      const cv::Matx23d pan(1, 0, -25, 0, 1, 0);
+      if (give_motion && f > 0) w.camera_motion = pan;
+      EXPECT_TRUE((*stage)->Process(w));
+      if (give_motion && f > 0) {
+        EXPECT_TRUE(w.camera_motion && (*w.camera_motion)(0, 2) == -25.0);  // Kept as given.
+      }
+      for (const auto& r : w.rows) ids.insert(r.track_id);
+      rows += w.rows.size();
+    }
+    return std::pair(ids.size(), rows);
+  };
+  const auto [ids, rows] = run(true);
+  EXPECT_EQ(ids, 3u);
+  EXPECT_EQ(rows, 36u);
+  const auto [ids_without, rows_without] = run(false);
+  EXPECT_TRUE(ids_without > 3 || rows_without < 36) << ids_without << " " << rows_without;
+}
+
 }  // namespace
 }  // namespace touchline
