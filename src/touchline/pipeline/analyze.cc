@@ -366,15 +366,6 @@ Status RunPasses(AnalyzeOptions o, const StopFlag* stop, AnalyzeSummary& summary
   TL_RETURN_IF_ERROR(EnsureDirectory(dir));
   const double t_start = MonotonicSeconds();
 
-  if (o.input_size_default && !realtime) {
-    // A video smaller than the post-match input is not scaled up.
-    FrameSourceOptions probe_options;
-    probe_options.uri = o.video;
-    probe_options.log_warnings = false;
-    if (auto probe = FrameSource::Create(probe_options)) {
-      o.FitInputToFrame((*probe)->Info().width_px, (*probe)->Info().height_px);
-    }
-  }
   OnlineResult online;
   TL_RETURN_IF_ERROR(RunOnline(o, stop, summary, &online));
   if (summary.frames == 0) {

@@ -1,6 +1,5 @@
 #include "touchline/pipeline/analyze_options.h"
 
-#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <functional>
@@ -29,21 +28,11 @@ void AnalyzeOptions::ApplyModeDefaults() {
     } else {
       input_width_px = 960;
       input_height_px = 544;
-      input_size_default = true;
     }
   }
   if (detection_hz < 0) detection_hz = 10.0;
   if (line_refine_interval_frames == 0) line_refine_interval_frames = 5;
   detector.model_path = model;
-  detector.input_width_px = input_width_px;
-  detector.input_height_px = input_height_px;
-}
-
-void AnalyzeOptions::FitInputToFrame(int width_px, int height_px) {
-  if (!input_size_default || width_px <= 0 || height_px <= 0) return;
-  const auto up32 = [](int v) { return (v + 31) / 32 * 32; };
-  input_width_px = std::min(input_width_px, up32(width_px));
-  input_height_px = std::min(input_height_px, up32(height_px));
   detector.input_width_px = input_width_px;
   detector.input_height_px = input_height_px;
 }

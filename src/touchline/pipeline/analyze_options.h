@@ -63,12 +63,6 @@ struct AnalyzeOptions {
   // 640x352 (about half the compute).
   int input_width_px = 0;
   int input_height_px = 0;
-  // Set by ApplyModeDefaults when the size is the post-match default: the
-  // run then shrinks it to the video's frame rounded up to 32 px
-  // (FitInputToFrame), never scaling a smaller video up (an 848x478 clip
-  // runs at 864x480: the frame has no more detail, and the detector costs a
-  // fifth less; bench/RESULTS.md, issue 16).
-  bool input_size_default = false;
   // detections.jsonl (`touchline detect`, detect/detections_file.h) to use
   // instead of running the detector: re-analysing with cached detections,
   // or ground-truth boxes in tests. Its frames must match the video's.
@@ -151,9 +145,6 @@ struct AnalyzeOptions {
 
   // Fills model and input size from the mode where not set.
   void ApplyModeDefaults();
-  // With input_size_default: the input size capped at the frame's size
-  // rounded up to a multiple of 32 (the detector's too).
-  void FitInputToFrame(int width_px, int height_px);
   Status Validate() const;
 };
 
