@@ -22,6 +22,7 @@ std::optional<AnalyzeMode> AnalyzeModeFromString(std::string_view name) {
 void AnalyzeOptions::ApplyModeDefaults() {
   if (model.empty()) model = DefaultDetectorModel();
   if (input_width_px == 0 || input_height_px == 0) {
+    input_size_default = true;
     if (mode == AnalyzeMode::kRealTime) {
       input_width_px = 640;
       input_height_px = 352;

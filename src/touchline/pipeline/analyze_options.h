@@ -63,6 +63,9 @@ struct AnalyzeOptions {
   // 640x352 (about half the compute).
   int input_width_px = 0;
   int input_height_px = 0;
+  // Set by ApplyModeDefaults when the size above was filled from the mode
+  // (not given).
+  bool input_size_default = false;
   // detections.jsonl (`touchline detect`, detect/detections_file.h) to use
   // instead of running the detector: re-analysing with cached detections,
   // or ground-truth boxes in tests. Its frames must match the video's.
