@@ -1,6 +1,6 @@
 // CVAT XML point annotations (`eval calibration` on SoccerTrack cameras).
 #include "fuzz_target.h"
-#include "touchline/metrics/calibration_eval.h"
+#include "touchline/io/calibration_labels.h"
 
 namespace {
 void Run(std::string_view data) {

@@ -2,7 +2,7 @@
 // labels (`eval calibration`).
 #include "fuzz_target.h"
 #include "touchline/detect/yolo_dataset.h"
-#include "touchline/metrics/calibration_eval.h"
+#include "touchline/io/calibration_labels.h"
 
 namespace {
 void Run(std::string_view data) {

@@ -2,7 +2,7 @@
 # modules listed before it. A module folder is added once it has a CMakeLists.txt.
 set(TOUCHLINE_MODULES
   util math video geometry calib detect team track pose events tagging
-  metrics io render pipeline batch server)
+  io metrics render pipeline batch server)
 
 add_subdirectory(testing)
 

@@ -10,6 +10,7 @@
 #include "touchline/calib/image_calibration.h"
 #include "touchline/calib/line_calibration.h"
 #include "touchline/exe/command.h"
+#include "touchline/io/calibration_labels.h"
 #include "touchline/metrics/calibration_eval.h"
 #include "touchline/metrics/image_calibration_eval.h"
 #include "touchline/metrics/line_calibration_eval.h"

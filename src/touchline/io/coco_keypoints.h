@@ -4,7 +4,8 @@
 // the person category and its keypoint names) and the keypoint results list
 // ([{image_id, category_id, keypoints, score}]) that pycocotools' loadRes and
 // COCOeval(iouType='keypoints') read. Values map onto the metrics module's
-// KeypointGroundTruth / KeypointPrediction (metrics/keypoint_ap.h). Field
+// KeypointGroundTruth / KeypointPrediction (pose/coco_keypoint_data.h), which
+// metrics/keypoint_ap.h scores. Field
 // details are in doc/formats.md.
 #pragma once
 
@@ -15,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "touchline/metrics/keypoint_ap.h"
+#include "touchline/pose/coco_keypoint_data.h"
 #include "touchline/util/status.h"
 
 namespace touchline {

@@ -120,40 +120,6 @@ TEST(CocoKeypoints, NominalRealPoseCocoMini) {
   EXPECT_DOUBLE_EQ(g.keypoints[16][1], 449);
 }
 
-TEST(CocoKeypoints, NominalGroundTruthAsPredictionsScoresOne) {
-  // Every person with keypoints predicted exactly (score 1): AP and AR are
-  // exactly 1 overall and in both area ranges. Crowd regions and people
-  // without keypoints are ignored and not predicted.
-  const auto d = ReadCocoKeypoints(testing::RequireData("pose-coco-mini/person_keypoints.json"));
-  ASSERT_TRUE(d) << d.error().ToString();
-  std::vector<KeypointPrediction> preds;
-  for (const KeypointGroundTruth& g : d->annotations) {
-    if (g.iscrowd || g.num_keypoints == 0) continue;
-    KeypointPrediction p{g.image_id, g.keypoints, 1.0};
-    for (auto& k : p.keypoints) k[2] = 1;
-    preds.push_back(p);
-  }
-  ASSERT_TRUE(CheckPredictionImages(*d, preds));
-  const auto r = EvaluateKeypoints(d->annotations, preds);
-  ASSERT_TRUE(r) << r.error().ToString();
-  EXPECT_EQ(r->num_gt, 65);
-  EXPECT_EQ(r->num_gt_ignored, 116 - 65);
-  EXPECT_EQ(r->num_predictions, 65);
-  for (const auto& [name, value] : {std::pair{"ap", r->ap},
-                                    {"ap50", r->ap50},
-                                    {"ap75", r->ap75},
-                                    {"ap_medium", r->ap_medium},
-                                    {"ap_large", r->ap_large},
-                                    {"ar", r->ar},
-                                    {"ar50", r->ar50},
-                                    {"ar75", r->ar75},
-                                    {"ar_medium", r->ar_medium},
-                                    {"ar_large", r->ar_large}}) {
-    ASSERT_TRUE(value.has_value()) << name;
-    EXPECT_EQ(*value, 1.0) << name;
-  }
-}
-
 TEST(CocoKeypoints, RoundTripResults) {
   KeypointPrediction a{163746, {}, 0.875};
   for (int k = 0; k < kCocoNumKeypoints; ++k) a.keypoints[k] = {10.25 + k, 20.5 - k, 0.1 * k};

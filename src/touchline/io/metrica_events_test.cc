@@ -1,17 +1,14 @@
 // Metrica's Game 3 events as reference: the reader on the real file (the
 // 60 events of the tracking excerpt, by type as SOURCES.md counts them), bad
-// input, the vocabulary mapping, and the done-when check of issue 14: the
-// rule engine on the Game 3 tracking excerpt against the human events
-// (--tolerance-s 1): pass F1 >= 0.85, carry F1 >= 0.70.
+// input and the vocabulary mapping. The rules scored against them are in
+// metrics/rules_on_game3_test.cc.
 #include "touchline/events/metrica_events.h"
 
 #include <gtest/gtest.h>
 
 #include <map>
 
-#include "touchline/events/rule_engine.h"
 #include "touchline/io/event_tracking.h"
-#include "touchline/metrics/event_eval.h"
 #include "touchline/testing/test_data.h"
 #include "touchline/util/file.h"
 
@@ -143,37 +140,6 @@ TEST(MetricaVocabulary, Mapping) {
     auto m = type_of(static_cast<EventType>(i));
     if (m) EXPECT_NE(std::find(scored.begin(), scored.end(), *m), scored.end()) << *m;
   }
-}
-
-// Issue 14's done-when figures for the rules (bench/RESULTS.md has the run).
-// The thresholds were chosen on the excerpt's first 48 s (doc/events.md);
-// this scores the whole excerpt, start frame <= 2100.
-TEST(RulesOnGame3, PassAndCarryF1) {
-  const auto dir = testing::RequireData("metrica-tracking-game3-excerpt");
-  auto data = ReadMetricaEpts(dir / "tracking.txt", dir / "metadata.xml");
-  ASSERT_TRUE(data) << data.error().ToString();
-  auto detected = events::DetectEventsByRules(*data);
-  ASSERT_TRUE(detected) << detected.error().ToString();
-  std::vector<ScoredEvent> gt, pred;
-  for (const auto& e : Game3())
-    if (e.start_frame <= 2100) gt.push_back({e.type, e.start_s});
-  ASSERT_EQ(gt.size(), 60u);
-  for (const auto& e : detected->events)
-    if (auto t = MetricaTypeOf(e)) pred.push_back({*t, e.start_s});
-  EventEvalOptions options;
-  options.tolerance_s = 1.0;
-  options.types = MetricaScoredTypes();
-  auto report = EvaluateEvents(gt, pred, options);
-  ASSERT_TRUE(report);
-  EXPECT_GE(report->types["PASS"].f1, 0.85);
-  EXPECT_GE(report->types["CARRY"].f1, 0.70);
-  EXPECT_EQ(report->types["BALL OUT"].tp, 1);
-  EXPECT_EQ(report->types["SET PIECE"].tp, 2);  // Kick-off and throw-in.
-  // The throw-in is typed as one, by the away team.
-  bool throw_in = false;
-  for (const auto& e : detected->events)
-    throw_in |= e.type == events::EventType::kThrowIn && e.team == events::TeamSide::kAway;
-  EXPECT_TRUE(throw_in);
 }
 
 }  // namespace

@@ -1,1 +1,1 @@
-touchline_add_module(NAME metrics MODULES util math video geometry calib detect EXTERNAL ${OpenCV_LIBS} pugixml::pugixml)
+touchline_add_module(NAME metrics MODULES util math video geometry calib detect pose events io EXTERNAL ${OpenCV_LIBS} pugixml::pugixml)

@@ -17,15 +17,15 @@
 #pragma once
 
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
 #include "touchline/calib/calibration.h"
 #include "touchline/calib/homography_estimation.h"
 #include "touchline/geometry/homography.h"
+#include "touchline/io/calibration_labels.h"
 #include "touchline/util/json.h"
 #include "touchline/util/status.h"
 
@@ -79,11 +79,11 @@ struct CalibrationEvalReport {
   CalibrationDatasetLayout layout = CalibrationDatasetLayout::kPitchKeypoints;
   std::string dataset;
   std::string split;
-  int images_total = 0;   // Labelled images / ground-truth entries found.
-  int images = 0;         // Evaluated.
-  int images_skipped = 0; // Too few visible points.
-  int fits_failed = 0;    // Estimation returned an error (degenerate subset, ...).
-  int points = 0;         // Held-out predictions (pitch-keypoints) / correspondences used (worldcup2014).
+  int images_total = 0;    // Labelled images / ground-truth entries found.
+  int images = 0;          // Evaluated.
+  int images_skipped = 0;  // Too few visible points.
+  int fits_failed = 0;     // Estimation returned an error (degenerate subset, ...).
+  int points = 0;  // Held-out predictions (pitch-keypoints) / correspondences used (worldcup2014).
   Distribution reprojection_px;
   Distribution pitch_error_m;
   std::optional<Distribution> iou_whole;
@@ -104,30 +104,7 @@ Result<CalibrationEvalReport> EvaluateCalibration(const std::filesystem::path& d
 // "reprojection_px", "pitch_error_m", "iou_whole", "flagged", ...).
 OrderedJson CalibrationEvalReportToJson(const CalibrationEvalReport& report);
 
-// --- Pieces, exposed for tests ---------------------------------------------
-
-// One pitch-keypoints label: visible points in original pixels.
-struct KeypointLabel {
-  std::string image_name;  // Label file stem.
-  std::vector<Correspondence> points;
-};
-// Parses "0 cx cy w h" + 32 x "x y v" (normalised); points with v > 0 are
-// kept, scaled to `original_size_px`. The error names file and line.
-Result<KeypointLabel> ParseKeypointLabel(std::string_view text, std::string_view source,
-                                         cv::Size original_size_px);
-
-// The SCCvSD/UoT template (yards, 115 x 74, origin top-left, y down) in
-// Touchline pitch metres: x_m = 0.9144 x_yd, y_m = 68 - 0.9144 (74 - y_yd),
-// as SCCvSD's template_to_image_homography_uot places it on its 105 x 68 m
-// model (checked on 16.jpg: the projected lines fall on the painted ones).
-cv::Matx33d PitchFromWorldCupTemplate();
-
-// Reads "<split>_homographies.csv" (image_name, h11..h33: template -> image).
-struct GroundTruthHomography {
-  std::string image_name;
-  cv::Matx33d image_from_template;
-};
-Result<std::vector<GroundTruthHomography>> ReadWorldCupHomographies(const std::filesystem::path& csv_path);
+// --- Pieces, exposed for tests (the dataset readers are in io/calibration_labels.h)
 
 // IoU_whole (Jiang et al., WACV 2020): the pitch rectangle T against G(T),
 // G = gt^-1 o est, i.e. the whole pitch projected into the image by the
@@ -150,14 +127,5 @@ std::optional<double> IouWholeExact(const Homography& gt, const Homography& est,
 // iou_on_template: the image warped onto the template by each homography).
 std::optional<double> IouPart(const Homography& gt, const Homography& est, cv::Size image_size_px,
                               double length_m, double width_m);
-
-// One CVAT camera file: the labelled pixel/pitch pairs and the image size.
-struct CvatPoints {
-  std::string name;  // File stem.
-  cv::Size image_size_px;
-  std::vector<Correspondence> points;
-  std::vector<std::string> duplicates;  // Labels given more than once (all copies dropped).
-};
-Result<CvatPoints> ReadCvatPoints(const std::filesystem::path& xml_path);
 
 }  // namespace touchline

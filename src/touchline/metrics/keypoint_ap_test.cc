@@ -6,6 +6,9 @@
 #include <limits>
 #include <string>
 
+#include "touchline/io/coco_keypoints.h"
+#include "touchline/testing/test_data.h"
+
 namespace touchline {
 namespace {
 
@@ -416,6 +419,41 @@ TEST(EvaluateKeypoints, InvalidInput) {
   p = Copy(ok, 1);
   p.keypoints[16][1] = std::numeric_limits<double>::infinity();
   ExpectInvalid({ok}, {p}, "prediction #0 (image 1): keypoint 16 (right_ankle)");
+}
+
+// The real pose-coco-mini annotations, read by io/coco_keypoints.h.
+TEST(CocoKeypoints, NominalGroundTruthAsPredictionsScoresOne) {
+  // Every person with keypoints predicted exactly (score 1): AP and AR are
+  // exactly 1 overall and in both area ranges. Crowd regions and people
+  // without keypoints are ignored and not predicted.
+  const auto d = ReadCocoKeypoints(testing::RequireData("pose-coco-mini/person_keypoints.json"));
+  ASSERT_TRUE(d) << d.error().ToString();
+  std::vector<KeypointPrediction> preds;
+  for (const KeypointGroundTruth& g : d->annotations) {
+    if (g.iscrowd || g.num_keypoints == 0) continue;
+    KeypointPrediction p{g.image_id, g.keypoints, 1.0};
+    for (auto& k : p.keypoints) k[2] = 1;
+    preds.push_back(p);
+  }
+  ASSERT_TRUE(CheckPredictionImages(*d, preds));
+  const auto r = EvaluateKeypoints(d->annotations, preds);
+  ASSERT_TRUE(r) << r.error().ToString();
+  EXPECT_EQ(r->num_gt, 65);
+  EXPECT_EQ(r->num_gt_ignored, 116 - 65);
+  EXPECT_EQ(r->num_predictions, 65);
+  for (const auto& [name, value] : {std::pair{"ap", r->ap},
+                                    {"ap50", r->ap50},
+                                    {"ap75", r->ap75},
+                                    {"ap_medium", r->ap_medium},
+                                    {"ap_large", r->ap_large},
+                                    {"ar", r->ar},
+                                    {"ar50", r->ar50},
+                                    {"ar75", r->ar75},
+                                    {"ar_medium", r->ar_medium},
+                                    {"ar_large", r->ar_large}}) {
+    ASSERT_TRUE(value.has_value()) << name;
+    EXPECT_EQ(*value, 1.0) << name;
+  }
 }
 
 }  // namespace

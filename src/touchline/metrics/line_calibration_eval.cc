@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "touchline/calib/homography_estimation.h"
+#include "touchline/io/calibration_labels.h"
 #include "touchline/util/file.h"
 #include "touchline/util/log.h"
 

@@ -5,6 +5,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "touchline/io/calibration_labels.h"
 #include "touchline/testing/test_data.h"
 #include "touchline/util/file.h"
 #include "touchline/util/strings.h"
