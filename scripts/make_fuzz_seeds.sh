@@ -51,10 +51,13 @@ cp "$out/metrica_events/game1.csv" "$out/tag_csv/metrica_game1.csv"
 # CVAT point annotations of the SoccerTrack wide cameras.
 cp "$data"/soccertrack-wide-cameras/*_keypoints.xml "$out/cvat/"
 
-# YOLO labels (boxes; pitch keypoints) and data.yaml.
-find "$data/football-players-detection/train/labels" -name '*.txt' | sort | head -n 3 |
+# YOLO labels (boxes; pitch keypoints) and data.yaml. `sed -n 1,Np`, not
+# `head -n N`: head exits after N lines, and sort, still writing, is killed
+# by SIGPIPE, which pipefail turns into a silent failure of this script
+# (it failed the fuzz.seeds fixture, and so every fuzz test, now and then).
+find "$data/football-players-detection/train/labels" -name '*.txt' | sort | sed -n 1,3p |
   while read -r f; do cp "$f" "$out/yolo_labels/boxes_$(basename "$f")"; done
-find "$data/pitch-keypoints/train/labels" -name '*.txt' | sort | head -n 2 |
+find "$data/pitch-keypoints/train/labels" -name '*.txt' | sort | sed -n 1,2p |
   while read -r f; do cp "$f" "$out/yolo_labels/keypoints_$(basename "$f")"; done
 cp "$data/football-players-detection/data.yaml" "$out/yolo_yaml/players.yaml"
 cp "$data/pitch-keypoints/data.yaml" "$out/yolo_yaml/keypoints.yaml"
