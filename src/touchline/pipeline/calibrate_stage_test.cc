@@ -212,26 +212,28 @@ TEST(CalibrateStage, BackgroundCalibrationInRealTimeNeverWaitsAndACutDropsIt) {
   o.background = true;
   CalibrateStage stage(DefaultPitchModel(), std::nullopt, o);
   const cv::Mat still = RenderPitchView(texture, DefaultPitchModel(), CentreView(0), kWide);
-  auto frame = [&](int f, bool try_lines) {
+  // The shot before the cut: bare grass (its run finds nothing, quickly).
+  const cv::Mat grass(kWide, CV_8UC3, cv::Scalar(50, 140, 60));
+  auto frame = [&](int f, bool try_lines, const cv::Mat& image) {
     FrameWork w;
     w.frame.index = f;
     w.frame.time_ms = f * 40.0;
-    w.frame.image = still;
+    w.frame.image = image;
     w.plan.try_lines = try_lines;
     EXPECT_TRUE(stage.Process(w));
     return w;
   };
-  EXPECT_EQ(frame(0, true).calibration_step, CalibrationStep::kFromLines);
+  EXPECT_EQ(frame(0, true, grass).calibration_step, CalibrationStep::kFromLines);
   stage.OnCut();  // Dropped: never handed over.
-  FrameWork after_cut = frame(1, false);
+  FrameWork after_cut = frame(1, false, still);
   EXPECT_FALSE(after_cut.homography);
   // Started again (after the dropped run has finished), then handed over
   // on the first frame after it is done: bounded by a minute of frames.
   int f = 2;
-  FrameWork w = frame(f, true);
+  FrameWork w = frame(f, true, still);
   for (; !w.homography && f < 6000; ++f) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    w = frame(f + 1, false);
+    w = frame(f + 1, false, still);
   }
   ASSERT_TRUE(w.homography);
   EXPECT_LT(MeanCornerPx(*w.homography, CentreView(0)), 3.0);
