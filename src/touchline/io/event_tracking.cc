@@ -7,6 +7,7 @@
 #include <map>
 #include <pugixml.hpp>
 
+#include "touchline/io/provider_tracking.h"
 #include "touchline/track/tracking_table.h"
 #include "touchline/util/csv.h"
 #include "touchline/util/file.h"
@@ -46,6 +47,8 @@ Status Finalise(TrackingData& data) {
   return OkStatus();
 }
 
+}  // namespace
+
 // Goalkeeper of each team: the player who stands deepest, i.e. whose mean x
 // within each period is farthest from the halfway line (averaged over the
 // periods, since teams change ends).
@@ -79,8 +82,6 @@ void InferGoalkeepers(TrackingData& data) {
   }
 }
 
-}  // namespace
-
 std::string_view ToString(TrackingFormat format) {
   switch (format) {
     case TrackingFormat::kMetricaEpts:
@@ -89,30 +90,58 @@ std::string_view ToString(TrackingFormat format) {
       return "metrica-csv";
     case TrackingFormat::kTouchlineTracks:
       return "touchline";
+    case TrackingFormat::kSportecXml:
+      return "sportec";
+    case TrackingFormat::kTracabDat:
+      return "tracab";
   }
   return "";
 }
 
 Result<TrackingFormat> TrackingFormatFromString(std::string_view name) {
-  for (auto f : {TrackingFormat::kMetricaEpts, TrackingFormat::kMetricaCsv,
-                 TrackingFormat::kTouchlineTracks}) {
+  for (auto f :
+       {TrackingFormat::kMetricaEpts, TrackingFormat::kMetricaCsv, TrackingFormat::kTouchlineTracks,
+        TrackingFormat::kSportecXml, TrackingFormat::kTracabDat}) {
     if (ToString(f) == name) return f;
   }
-  return InvalidArgument(fmt::format(
-      "unknown tracking format '{}' (expected metrica-epts, metrica-csv or touchline)", name));
+  return InvalidArgument(
+      fmt::format("unknown tracking format '{}' (expected metrica-epts, metrica-csv, touchline, "
+                  "sportec or tracab)",
+                  name));
 }
 
 Result<TrackingFormat> SniffTrackingFormat(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) return NotFound(fmt::format("{}: cannot open", path.string()));
   std::string line;
-  std::getline(in, line);
+  while (std::getline(in, line) && Trim(line).empty()) {
+  }
+  if (StartsWith(Trim(line), "<")) {
+    // XML: DFL positions name <PutDataRequest> and <Positions> near the top.
+    std::string head = line;
+    for (std::string more; head.size() < 4096 && std::getline(in, more);) head += "\n" + more;
+    if (head.find("<PutDataRequest") != std::string::npos &&
+        head.find("<Positions") != std::string::npos)
+      return TrackingFormat::kSportecXml;
+    return InvalidArgument(fmt::format(
+        "{}:1: XML that is not DFL positions (<PutDataRequest><Positions>); give --format",
+        path.string()));
+  }
   if (StartsWith(line, ",,,Home") || StartsWith(line, ",,,Away"))
     return TrackingFormat::kMetricaCsv;
   if (StartsWith(line, "frame,")) return TrackingFormat::kTouchlineTracks;
   const auto colon = line.find(':');
-  if (colon != std::string::npos && colon > 0 && ParseInt(line.substr(0, colon)))
+  if (colon != std::string::npos && colon > 0 && ParseInt(line.substr(0, colon))) {
+    // TRACAB's ball part: x,y,z,speed,owner (H/A),state (Alive/Dead)[,...].
+    const auto parts = Split(line, ':');
+    if (parts.size() >= 3) {
+      const auto ball = Split(parts[2], ',');
+      if (ball.size() >= 6 && (ball[4] == "H" || ball[4] == "A") &&
+          (StartsWith(ball[5], "Alive") || StartsWith(ball[5], "Dead")))
+        return TrackingFormat::kTracabDat;
+    }
     return TrackingFormat::kMetricaEpts;
+  }
   return InvalidArgument(
       fmt::format("{}:1: cannot tell the tracking format from '{}' (give --format)", path.string(),
                   line.substr(0, 40)));
@@ -514,6 +543,17 @@ Result<TrackingData> ReadTrackingForEvents(const std::filesystem::path& path,
     }
     case TrackingFormat::kTouchlineTracks:
       return ReadTouchlineTracks(path);
+    case TrackingFormat::kSportecXml:
+      if (!metadata)
+        return InvalidArgument(path.string() +
+                               ": DFL/Sportec positions need --metadata (the match information "
+                               "XML)");
+      return ReadSportecTracking(path, *metadata);
+    case TrackingFormat::kTracabDat:
+      if (!metadata)
+        return InvalidArgument(path.string() +
+                               ": TRACAB .dat needs --metadata (the TRACAB XML metadata)");
+      return ReadTracabDat(path, *metadata);
   }
   return Unsupported("unknown tracking format");
 }

@@ -16,13 +16,17 @@
 
 namespace touchline::io {
 
-enum class TrackingFormat { kMetricaEpts, kMetricaCsv, kTouchlineTracks };
-std::string_view ToString(TrackingFormat format);  // "metrica-epts", "metrica-csv", "touchline"
+// kSportecXml and kTracabDat are read by provider_tracking.h.
+enum class TrackingFormat { kMetricaEpts, kMetricaCsv, kTouchlineTracks, kSportecXml, kTracabDat };
+// "metrica-epts", "metrica-csv", "touchline", "sportec", "tracab"
+std::string_view ToString(TrackingFormat format);
 Result<TrackingFormat> TrackingFormatFromString(std::string_view name);
 
-// Guesses the format from the first line of `path`: "frame:x,y;..." is EPTS,
-// a Metrica CSV starts with ",,,Home" or ",,,Away", a tracks.csv with its
-// header. The error says what was seen.
+// Guesses the format from the start of `path`: "frame:x,y;..." is EPTS, the
+// same with a ball part "x,y,z,speed,H|A,Alive|Dead" is TRACAB .dat, a
+// Metrica CSV starts with ",,,Home" or ",,,Away", a tracks.csv with its
+// header, DFL positions are XML with <PutDataRequest> and <Positions>. The
+// error says what was seen.
 Result<TrackingFormat> SniffTrackingFormat(const std::filesystem::path& path);
 
 // EPTS metadata: pitch size, frame rate, periods, teams, players, and the
@@ -66,7 +70,13 @@ Result<events::TrackingData> ReadTouchlineTracks(const std::filesystem::path& pa
 Result<events::TrackingData> ParseTouchlineTracks(std::string_view text, std::string_view source,
                                                   const TouchlineTracksOptions& options = {});
 
-// Reads `path` in `format` (sniffed when empty). EPTS needs `metadata`;
+// Goalkeepers for sources that do not mark them (Metrica CSV, TRACAB): the
+// player of each team whose mean x within each period is farthest from
+// halfway, averaged over the periods.
+void InferGoalkeepers(events::TrackingData& data);
+
+// Reads `path` in `format` (sniffed when empty). EPTS, Sportec and TRACAB
+// need `metadata` (EPTS defaults to metadata.xml beside the tracking);
 // Metrica CSV takes the home file as `path` and the away file as `metadata`
 // (or finds "..._away.csv" / "Away" beside a "..._home.csv" / "Home" file).
 Result<events::TrackingData> ReadTrackingForEvents(

@@ -224,9 +224,10 @@ TEST(TrackingFormat, SniffAndNames) {
   ASSERT_FALSE(odd);
   EXPECT_NE(odd.error().message.find("metadata.xml:1"), std::string::npos);
   for (auto f : {TrackingFormat::kMetricaEpts, TrackingFormat::kMetricaCsv,
-                 TrackingFormat::kTouchlineTracks})
+                 TrackingFormat::kTouchlineTracks, TrackingFormat::kSportecXml,
+                 TrackingFormat::kTracabDat})
     EXPECT_EQ(TrackingFormatFromString(ToString(f)).value(), f);
-  EXPECT_FALSE(TrackingFormatFromString("tracab"));
+  EXPECT_FALSE(TrackingFormatFromString("statsperform"));
   // Metrica CSV finds its away file beside the home file.
   auto d = ReadTrackingForEvents(testing::RequireData("kloppy-testfiles/metrica_home.csv"),
                                  std::nullopt, std::nullopt);

@@ -160,7 +160,7 @@ TEST(EventsCli, InvalidInput) {
   auto r = RunTouchline("events --tracking " + (tmp / "missing.txt").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("missing.txt"), std::string::npos) << r.err;
-  r = RunTouchline("events --tracking x --format tracab");
+  r = RunTouchline("events --tracking x --format statsperform");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--format"), std::string::npos) << r.err;
   r = RunTouchline("events");

@@ -1,0 +1,357 @@
+#include "touchline/io/provider_tracking.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <pugixml.hpp>
+
+#include "touchline/io/event_tracking.h"
+#include "touchline/util/file.h"
+#include "touchline/util/strings.h"
+
+namespace touchline::io {
+namespace {
+
+using events::PlayerInfo;
+using events::PlayerRole;
+using events::TeamSide;
+using events::TrackingData;
+using events::TrackingFrame;
+
+// 1-based line of a node in the text it was parsed from.
+int LineOf(std::string_view text, const pugi::xml_node& node) {
+  const ptrdiff_t offset = node.offset_debug();
+  if (offset < 0) return 0;
+  const auto end = text.begin() + std::min<ptrdiff_t>(offset, static_cast<ptrdiff_t>(text.size()));
+  return 1 + static_cast<int>(std::count(text.begin(), end, '\n'));
+}
+
+Status LoadXml(pugi::xml_document& doc, std::string_view text, const std::string& source) {
+  auto parsed = doc.load_buffer(text.data(), text.size());
+  if (!parsed) {
+    const auto end =
+        text.begin() + std::min<ptrdiff_t>(parsed.offset, static_cast<ptrdiff_t>(text.size()));
+    return ParseError(fmt::format("{}:{}: XML: {}", source, 1 + std::count(text.begin(), end, '\n'),
+                                  parsed.description()));
+  }
+  return OkStatus();
+}
+
+// A required numeric attribute; the message names file, line and attribute.
+Result<double> NumberAttribute(const pugi::xml_node& node, const char* name,
+                               std::string_view where) {
+  const pugi::xml_attribute a = node.attribute(name);
+  if (!a) return ParseError(fmt::format("{}: <{}> has no {}", where, node.name(), name));
+  // Some TRACAB metadata writes a decimal comma ("105,00").
+  std::string value = a.value();
+  std::replace(value.begin(), value.end(), ',', '.');
+  auto v = ParseDouble(value);
+  if (!v || !std::isfinite(*v))
+    return ParseError(
+        fmt::format("{}: <{}> {}: not a number: '{}'", where, node.name(), name, a.value()));
+  return *v;
+}
+
+Status CheckPitch(const TrackingData& data, const std::string& source) {
+  if (!(data.pitch_length_m > data.pitch_width_m && data.pitch_width_m > 0))
+    return ParseError(fmt::format("{}: pitch {} x {} m: length must exceed width > 0", source,
+                                  data.pitch_length_m, data.pitch_width_m));
+  return OkStatus();
+}
+
+Status Finish(TrackingData& data, bool infer_goalkeepers) {
+  if (infer_goalkeepers) InferGoalkeepers(data);
+  TL_RETURN_IF_ERROR(events::ValidateTrackingData(data));
+  events::ComputeSpeeds(data);
+  events::InferAttackDirections(data);
+  return OkStatus();
+}
+
+int SportecPeriod(std::string_view section) {
+  if (section == "firstHalf") return 1;
+  if (section == "secondHalf") return 2;
+  if (section == "firstHalfExtra") return 3;
+  if (section == "secondHalfExtra") return 4;
+  return 0;
+}
+
+}  // namespace
+
+Result<TrackingData> ParseSportecTracking(std::string_view positions_xml,
+                                          std::string_view metadata_xml,
+                                          std::string_view positions_source,
+                                          std::string_view metadata_source) {
+  const std::string psrc(positions_source), msrc(metadata_source);
+  pugi::xml_document meta_doc, pos_doc;
+  TL_RETURN_IF_ERROR(LoadXml(meta_doc, metadata_xml, msrc));
+  const pugi::xml_node info = meta_doc.child("PutDataRequest").child("MatchInformation");
+  if (!info)
+    return ParseError(msrc +
+                      ": no <PutDataRequest><MatchInformation> element (not DFL match "
+                      "information)");
+  TrackingData data;
+  data.source = psrc;
+  const pugi::xml_node env = info.child("Environment");
+  const std::string env_where = fmt::format("{}:{}", msrc, LineOf(metadata_xml, env));
+  TL_ASSIGN_OR_RETURN(data.pitch_length_m, NumberAttribute(env, "PitchX", env_where));
+  TL_ASSIGN_OR_RETURN(data.pitch_width_m, NumberAttribute(env, "PitchY", env_where));
+  TL_RETURN_IF_ERROR(CheckPitch(data, env_where));
+  const std::string match_id = info.child("General").attribute("MatchId").value();
+  std::map<std::string, TeamSide> team_of;
+  std::map<std::string, int> player_index;
+  for (auto team : info.child("Teams").children("Team")) {
+    const std::string id = team.attribute("TeamId").value();
+    const std::string role = team.attribute("Role").value();
+    if (role != "home" && role != "guest") {
+      return ParseError(fmt::format("{}:{}: Team '{}': Role '{}' (expected home or guest)", msrc,
+                                    LineOf(metadata_xml, team), id, role));
+    }
+    const TeamSide side = role == "home" ? TeamSide::kHome : TeamSide::kAway;
+    team_of[id] = side;
+    for (auto p : team.child("Players").children("Player")) {
+      PlayerInfo player;
+      player.id = p.attribute("PersonId").value();
+      player.name = p.attribute("Shortname").value();
+      if (player.name.empty())
+        player.name =
+            fmt::format("{} {}", p.attribute("FirstName").value(), p.attribute("LastName").value());
+      player.team = side;
+      // DFL positions: "TW" (Torwart) is the goalkeeper.
+      if (std::string_view(p.attribute("PlayingPosition").value()) == "TW")
+        player.role = PlayerRole::kGoalkeeper;
+      player_index[player.id] = static_cast<int>(data.players.size());
+      data.players.push_back(std::move(player));
+    }
+  }
+  if (team_of.size() != 2 || std::count_if(team_of.begin(), team_of.end(), [](const auto& t) {
+                               return t.second == TeamSide::kHome;
+                             }) != 1) {
+    return ParseError(msrc + ": Teams: expected one home and one guest team");
+  }
+
+  TL_RETURN_IF_ERROR(LoadXml(pos_doc, positions_xml, psrc));
+  const pugi::xml_node positions = pos_doc.child("PutDataRequest").child("Positions");
+  if (!positions)
+    return ParseError(psrc + ": no <PutDataRequest><Positions> element (not DFL positions)");
+  for (auto m : positions.children("MetaData")) {
+    const pugi::xml_node size = m.child("PitchSize");
+    if (!size) continue;
+    const std::string where = fmt::format("{}:{}", psrc, LineOf(positions_xml, size));
+    TL_ASSIGN_OR_RETURN(double x, NumberAttribute(size, "X", where));
+    TL_ASSIGN_OR_RETURN(double y, NumberAttribute(size, "Y", where));
+    if (std::abs(x - data.pitch_length_m) > 0.01 || std::abs(y - data.pitch_width_m) > 0.01) {
+      return ParseError(fmt::format(
+          "{}: PitchSize {} x {} m, but the metadata {} says {} x {} m (not this match's "
+          "metadata?)",
+          where, x, y, msrc, data.pitch_length_m, data.pitch_width_m));
+    }
+  }
+  const double half_l = data.pitch_length_m / 2, half_w = data.pitch_width_m / 2;
+  std::map<long long, TrackingFrame> frames;
+  for (auto set : positions.children("FrameSet")) {
+    const std::string where = fmt::format("{}:{}", psrc, LineOf(positions_xml, set));
+    const std::string set_match = set.attribute("MatchId").value();
+    if (!match_id.empty() && !set_match.empty() && set_match != match_id) {
+      return ParseError(fmt::format("{}: FrameSet of match '{}', but the metadata {} is of '{}'",
+                                    where, set_match, msrc, match_id));
+    }
+    const std::string section = set.attribute("GameSection").value();
+    const int period = SportecPeriod(section);
+    if (period == 0)
+      return ParseError(fmt::format("{}: FrameSet: unknown GameSection '{}'", where, section));
+    const std::string team = set.attribute("TeamId").value();
+    const std::string person = set.attribute("PersonId").value();
+    const bool is_ball = team == "BALL";
+    if (team == "referee") continue;
+    int player = -1;
+    if (!is_ball) {
+      auto t = team_of.find(team);
+      if (t == team_of.end())
+        return ParseError(
+            fmt::format("{}: FrameSet: TeamId '{}' is not a team of {}", where, team, msrc));
+      auto p = player_index.find(person);
+      if (p == player_index.end())
+        return ParseError(
+            fmt::format("{}: FrameSet: PersonId '{}' is not a player of {}", where, person, msrc));
+      if (data.players[static_cast<size_t>(p->second)].team != t->second)
+        return ParseError(fmt::format("{}: FrameSet: PersonId '{}' is not in team '{}' in {}",
+                                      where, person, team, msrc));
+      player = p->second;
+    }
+    for (auto fr : set.children("Frame")) {
+      const std::string fwhere = fmt::format("{}:{}", psrc, LineOf(positions_xml, fr));
+      auto n = ParseInt(fr.attribute("N").value());
+      if (!n)
+        return ParseError(
+            fmt::format("{}: Frame N '{}' is not an integer", fwhere, fr.attribute("N").value()));
+      TL_ASSIGN_OR_RETURN(double x, NumberAttribute(fr, "X", fwhere));
+      TL_ASSIGN_OR_RETURN(double y, NumberAttribute(fr, "Y", fwhere));
+      auto [it, inserted] = frames.try_emplace(*n);
+      TrackingFrame& f = it->second;
+      if (inserted) {
+        f.frame = *n;
+        f.period = period;
+        f.time_s = static_cast<double>(*n) / kSportecFrameRate;
+      } else if (f.period != period) {
+        return ParseError(
+            fmt::format("{}: frame {} is in {} and in period {}", fwhere, *n, section, f.period));
+      }
+      if (is_ball) {
+        f.ball = events::BallState{x + half_l, half_w - y, std::nullopt};
+      } else {
+        f.players.push_back({player, x + half_l, half_w - y, 0, std::nullopt});
+      }
+    }
+  }
+  for (auto& [n, f] : frames) data.frames.push_back(std::move(f));
+  if (data.frames.empty()) return ParseError(psrc + ": no frames");
+  TL_RETURN_IF_ERROR(Finish(data, false));
+  return data;
+}
+
+Result<TrackingData> ReadSportecTracking(const std::filesystem::path& positions,
+                                         const std::filesystem::path& metadata) {
+  TL_ASSIGN_OR_RETURN(std::string pos, ReadFileToString(positions));
+  TL_ASSIGN_OR_RETURN(std::string meta, ReadFileToString(metadata));
+  return ParseSportecTracking(pos, meta, positions.string(), metadata.string());
+}
+
+Result<TrackingData> ParseTracabDat(std::string_view tracking_text, std::string_view metadata_xml,
+                                    std::string_view tracking_source,
+                                    std::string_view metadata_source) {
+  const std::string tsrc(tracking_source), msrc(metadata_source);
+  pugi::xml_document doc;
+  TL_RETURN_IF_ERROR(LoadXml(doc, metadata_xml, msrc));
+  const pugi::xml_node root = doc.document_element();
+  const pugi::xml_node match = root.child("match");
+  if (!match)
+    return ParseError(fmt::format("{}: no <match> element under <{}> (not TRACAB XML metadata)",
+                                  msrc, root.name()));
+  const std::string mwhere = fmt::format("{}:{}", msrc, LineOf(metadata_xml, match));
+  TrackingData data;
+  data.source = tsrc;
+  TL_ASSIGN_OR_RETURN(const double rate, NumberAttribute(match, "iFrameRateFps", mwhere));
+  if (!(rate > 0)) return ParseError(mwhere + ": iFrameRateFps must be positive");
+  TL_ASSIGN_OR_RETURN(data.pitch_length_m, NumberAttribute(match, "fPitchXSizeMeters", mwhere));
+  TL_ASSIGN_OR_RETURN(data.pitch_width_m, NumberAttribute(match, "fPitchYSizeMeters", mwhere));
+  TL_RETURN_IF_ERROR(CheckPitch(data, mwhere));
+  struct Range {
+    int period;
+    long long first, last;
+  };
+  std::vector<Range> ranges;
+  for (auto p : match.children("period")) {
+    const std::string where = fmt::format("{}:{}", msrc, LineOf(metadata_xml, p));
+    auto id = ParseInt(p.attribute("iId").value());
+    auto a = ParseInt(p.attribute("iStartFrame").value());
+    auto b = ParseInt(p.attribute("iEndFrame").value());
+    if (!id || !a || !b)
+      return ParseError(where + ": <period> needs integer iId, iStartFrame and iEndFrame");
+    if (*a == 0 && *b == 0) continue;  // A period that was not played.
+    if (*b < *a) return ParseError(where + ": <period> ends before it starts");
+    ranges.push_back({static_cast<int>(*id), *a, *b});
+  }
+  if (ranges.empty()) return ParseError(mwhere + ": no played <period>");
+  // Rosters: (team, jersey) -> player index.
+  std::map<std::pair<TeamSide, long long>, int> by_jersey;
+  for (auto [tag, side] :
+       {std::pair{"HomeTeam", TeamSide::kHome}, std::pair{"AwayTeam", TeamSide::kAway}}) {
+    for (auto p : root.child(tag).child("Players").children("Player")) {
+      auto jersey = ParseInt(p.child_value("JerseyNo"));
+      if (!jersey)
+        return ParseError(fmt::format("{}:{}: {} Player: JerseyNo '{}' is not an integer", msrc,
+                                      LineOf(metadata_xml, p), tag, p.child_value("JerseyNo")));
+      PlayerInfo info;
+      info.id = p.child_value("PlayerId");
+      info.name = fmt::format("{} {}", p.child_value("FirstName"), p.child_value("LastName"));
+      if (Trim(info.name).empty()) info.name = info.id;
+      info.team = side;
+      by_jersey[{side, *jersey}] = static_cast<int>(data.players.size());
+      data.players.push_back(std::move(info));
+    }
+  }
+  const bool has_roster = !data.players.empty();
+  const double half_l = data.pitch_length_m / 2, half_w = data.pitch_width_m / 2;
+  int line_no = 0, outside = 0;
+  for (auto line : Split(tracking_text, '\n')) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (Trim(line).empty()) continue;
+    const std::string where = fmt::format("{}:{}", tsrc, line_no);
+    const auto parts = Split(line, ':');
+    if (parts.size() < 3)
+      return ParseError(fmt::format("{}: expected frame:players:ball:, found {} ':' fields", where,
+                                    parts.size()));
+    auto frame = ParseInt(parts[0]);
+    if (!frame) return ParseError(fmt::format("{}: frame '{}' is not an integer", where, parts[0]));
+    const Range* range = nullptr;
+    for (const auto& r : ranges)
+      if (*frame >= r.first && *frame <= r.last) range = &r;
+    if (!range) {
+      ++outside;  // Before kick-off, half time, after the end.
+      continue;
+    }
+    TrackingFrame f;
+    f.frame = *frame;
+    f.period = range->period;
+    f.time_s = static_cast<double>(*frame) / rate;
+    int chunk_no = 0;
+    for (const auto& chunk : Split(parts[1], ';')) {
+      if (Trim(chunk).empty()) continue;
+      ++chunk_no;
+      const auto fields = Split(chunk, ',');
+      auto team = fields.size() >= 5 ? ParseInt(fields[0]) : std::nullopt;
+      auto jersey = fields.size() >= 5 ? ParseInt(fields[2]) : std::nullopt;
+      auto x = fields.size() >= 5 ? ParseDouble(fields[3]) : std::nullopt;
+      auto y = fields.size() >= 5 ? ParseDouble(fields[4]) : std::nullopt;
+      if (!team || !jersey || !x || !y || !std::isfinite(*x) || !std::isfinite(*y)) {
+        return ParseError(
+            fmt::format("{}: player {}: expected team,target,jersey,x,y[,speed], found '{}'", where,
+                        chunk_no, chunk.substr(0, 40)));
+      }
+      if (*team != 0 && *team != 1) continue;  // Referees (3), unassigned (4, -1).
+      const TeamSide side = *team == 1 ? TeamSide::kHome : TeamSide::kAway;
+      auto it = by_jersey.find({side, *jersey});
+      if (it == by_jersey.end()) {
+        if (has_roster) {
+          return ParseError(fmt::format("{}: player {}: {} jersey {} is not in the metadata {}",
+                                        where, chunk_no, events::ToString(side), *jersey, msrc));
+        }
+        const std::string id = fmt::format("{}_{}", events::ToString(side), *jersey);
+        it = by_jersey.emplace(std::pair{side, *jersey}, static_cast<int>(data.players.size()))
+                 .first;
+        data.players.push_back(PlayerInfo{id, id, side, PlayerRole::kOutfield});
+      }
+      f.players.push_back({it->second, *x / 100 + half_l, half_w - *y / 100, 0, std::nullopt});
+    }
+    auto ball_text = std::string(Trim(parts[2]));
+    if (!ball_text.empty() && ball_text.back() == ';') ball_text.pop_back();
+    const auto ball = Split(ball_text, ',');
+    auto bx = !ball.empty() ? ParseDouble(ball[0]) : std::nullopt;
+    auto by = ball.size() >= 2 ? ParseDouble(ball[1]) : std::nullopt;
+    if (!bx || !by || !std::isfinite(*bx) || !std::isfinite(*by))
+      return ParseError(
+          fmt::format("{}: ball: expected x,y,z,speed,owner,state, found '{}'", where, parts[2]));
+    f.ball = events::BallState{*bx / 100 + half_l, half_w - *by / 100, std::nullopt};
+    data.frames.push_back(std::move(f));
+  }
+  if (data.frames.empty()) {
+    return ParseError(fmt::format(
+        "{}: no frame inside the periods of {} ({} frames outside them: not this match's "
+        "metadata?)",
+        tsrc, msrc, outside));
+  }
+  TL_RETURN_IF_ERROR(Finish(data, true));
+  return data;
+}
+
+Result<TrackingData> ReadTracabDat(const std::filesystem::path& tracking,
+                                   const std::filesystem::path& metadata) {
+  TL_ASSIGN_OR_RETURN(std::string text, ReadFileToString(tracking));
+  TL_ASSIGN_OR_RETURN(std::string xml, ReadFileToString(metadata));
+  return ParseTracabDat(text, xml, tracking.string(), metadata.string());
+}
+
+}  // namespace touchline::io
