@@ -22,8 +22,9 @@ Homography CameraAt(double t) {
   return BroadcastHomography({52.5, 68 + 40, -30}, {25 + 25 * t, 34 - 4 * t}, 900 + 200 * t, kSize);
 }
 
-// Mean image distance between the projections of the visible markings.
-double MeanPx(const Homography& a, const Homography& b) {
+// Mean image distance between the projections of the markings visible in
+// an image of `size`.
+double MeanPx(const Homography& a, const Homography& b, cv::Size size = kSize) {
   double sum = 0;
   int n = 0;
   // Keep the Result alive: ranging over `*SampleMarkings(...)` would iterate a
@@ -34,7 +35,7 @@ double MeanPx(const Homography& a, const Homography& b) {
   for (const auto& m : *markings) {
     for (const auto& p : m.points_m) {
       const auto qa = ProjectToImage(a, p), qb = ProjectToImage(b, p);
-      if (!qa || !qb || qa->x < 0 || qa->y < 0 || qa->x > kSize.width || qa->y > kSize.height)
+      if (!qa || !qb || qa->x < 0 || qa->y < 0 || qa->x > size.width || qa->y > size.height)
         continue;
       sum += cv::norm(*qa - *qb);
       ++n;
@@ -204,21 +205,6 @@ TEST(PitchTracker, LinesOfALargeFrameAtTheWorkingScale) {
   auto camera = [&](double t) {
     return BroadcastHomography({52.5, 68 + 40, -30}, {25 + 10 * t, 34}, 1800, big);
   };
-  auto mean_px = [&](const Homography& a, const Homography& b) {
-    const auto markings = SampleMarkings(DefaultPitchModel(), 2.0);
-    double sum = 0;
-    int n = 0;
-    for (const auto& m : *markings) {
-      for (const auto& p : m.points_m) {
-        const auto qa = ProjectToImage(a, p), qb = ProjectToImage(b, p);
-        if (!qa || !qb || qa->x < 0 || qa->y < 0 || qa->x > big.width || qa->y > big.height)
-          continue;
-        sum += cv::norm(*qa - *qb);
-        ++n;
-      }
-    }
-    return n ? sum / n : 1e9;
-  };
   const cv::Mat texture = MakePitchTexture(DefaultPitchModel());
   const cv::Matx33d shift(1, 0, 10, 0, 1, 10, 0, 0, 1);
   const auto wrong = Homography::FromImageFromPitch(shift * camera(0).image_from_pitch);
@@ -227,14 +213,14 @@ TEST(PitchTracker, LinesOfALargeFrameAtTheWorkingScale) {
   auto s = tracker.Anchor(RenderPitchView(texture, DefaultPitchModel(), camera(0), big), *wrong);
   ASSERT_TRUE(s) << s.error().ToString();
   EXPECT_TRUE(s->refined);
-  EXPECT_LT(mean_px(*s->homography, camera(0)), 3.0);
+  EXPECT_LT(MeanPx(*s->homography, camera(0), big), 3.0);
   for (int i = 1; i <= 4; ++i) {
     const double t = i / 4.0;
     s = tracker.Track(RenderPitchView(texture, DefaultPitchModel(), camera(t), big), {}, true);
     ASSERT_TRUE(s) << s.error().ToString();
     EXPECT_TRUE(s->valid) << i;
     EXPECT_GT(*s->alignment, 0.8) << i;
-    EXPECT_LT(mean_px(*s->homography, camera(t)), 3.0) << i;
+    EXPECT_LT(MeanPx(*s->homography, camera(t), big), 3.0) << i;
   }
 }
 
