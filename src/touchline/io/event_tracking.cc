@@ -94,6 +94,8 @@ std::string_view ToString(TrackingFormat format) {
       return "sportec";
     case TrackingFormat::kTracabDat:
       return "tracab";
+    case TrackingFormat::kSkillCorner:
+      return "skillcorner";
   }
   return "";
 }
@@ -101,12 +103,12 @@ std::string_view ToString(TrackingFormat format) {
 Result<TrackingFormat> TrackingFormatFromString(std::string_view name) {
   for (auto f :
        {TrackingFormat::kMetricaEpts, TrackingFormat::kMetricaCsv, TrackingFormat::kTouchlineTracks,
-        TrackingFormat::kSportecXml, TrackingFormat::kTracabDat}) {
+        TrackingFormat::kSportecXml, TrackingFormat::kTracabDat, TrackingFormat::kSkillCorner}) {
     if (ToString(f) == name) return f;
   }
   return InvalidArgument(
       fmt::format("unknown tracking format '{}' (expected metrica-epts, metrica-csv, touchline, "
-                  "sportec or tracab)",
+                  "sportec, tracab or skillcorner)",
                   name));
 }
 
@@ -127,6 +129,9 @@ Result<TrackingFormat> SniffTrackingFormat(const std::filesystem::path& path) {
         "{}:1: XML that is not DFL positions (<PutDataRequest><Positions>); give --format",
         path.string()));
   }
+  if (StartsWith(Trim(line), "{") && line.find("\"ball_data\"") != std::string::npos &&
+      line.find("\"player_data\"") != std::string::npos)
+    return TrackingFormat::kSkillCorner;
   if (StartsWith(line, ",,,Home") || StartsWith(line, ",,,Away"))
     return TrackingFormat::kMetricaCsv;
   if (StartsWith(line, "frame,")) return TrackingFormat::kTouchlineTracks;
@@ -554,6 +559,12 @@ Result<TrackingData> ReadTrackingForEvents(const std::filesystem::path& path,
         return InvalidArgument(path.string() +
                                ": TRACAB .dat needs --metadata (the TRACAB XML metadata)");
       return ReadTracabDat(path, *metadata);
+    case TrackingFormat::kSkillCorner:
+      if (!metadata)
+        return InvalidArgument(path.string() +
+                               ": SkillCorner tracking needs --metadata (the match meta data "
+                               "JSON)");
+      return ReadSkillCornerTracking(path, *metadata);
   }
   return Unsupported("unknown tracking format");
 }

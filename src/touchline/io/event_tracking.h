@@ -16,16 +16,24 @@
 
 namespace touchline::io {
 
-// kSportecXml and kTracabDat are read by provider_tracking.h.
-enum class TrackingFormat { kMetricaEpts, kMetricaCsv, kTouchlineTracks, kSportecXml, kTracabDat };
-// "metrica-epts", "metrica-csv", "touchline", "sportec", "tracab"
+// kSportecXml, kTracabDat and kSkillCorner are read by provider_tracking.h.
+enum class TrackingFormat {
+  kMetricaEpts,
+  kMetricaCsv,
+  kTouchlineTracks,
+  kSportecXml,
+  kTracabDat,
+  kSkillCorner
+};
+// "metrica-epts", "metrica-csv", "touchline", "sportec", "tracab", "skillcorner"
 std::string_view ToString(TrackingFormat format);
 Result<TrackingFormat> TrackingFormatFromString(std::string_view name);
 
 // Guesses the format from the start of `path`: "frame:x,y;..." is EPTS, the
 // same with a ball part "x,y,z,speed,H|A,Alive|Dead" is TRACAB .dat, a
 // Metrica CSV starts with ",,,Home" or ",,,Away", a tracks.csv with its
-// header, DFL positions are XML with <PutDataRequest> and <Positions>. The
+// header, DFL positions are XML with <PutDataRequest> and <Positions>,
+// SkillCorner JSON lines name "ball_data" and "player_data". The
 // error says what was seen.
 Result<TrackingFormat> SniffTrackingFormat(const std::filesystem::path& path);
 
@@ -75,7 +83,7 @@ Result<events::TrackingData> ParseTouchlineTracks(std::string_view text, std::st
 // halfway, averaged over the periods.
 void InferGoalkeepers(events::TrackingData& data);
 
-// Reads `path` in `format` (sniffed when empty). EPTS, Sportec and TRACAB
+// Reads `path` in `format` (sniffed when empty). EPTS, Sportec, TRACAB and SkillCorner
 // need `metadata` (EPTS defaults to metadata.xml beside the tracking);
 // Metrica CSV takes the home file as `path` and the away file as `metadata`
 // (or finds "..._away.csv" / "Away" beside a "..._home.csv" / "Home" file).

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <pugixml.hpp>
 
 #include "touchline/io/event_tracking.h"
@@ -352,6 +353,136 @@ Result<TrackingData> ReadTracabDat(const std::filesystem::path& tracking,
   TL_ASSIGN_OR_RETURN(std::string text, ReadFileToString(tracking));
   TL_ASSIGN_OR_RETURN(std::string xml, ReadFileToString(metadata));
   return ParseTracabDat(text, xml, tracking.string(), metadata.string());
+}
+
+Result<TrackingData> ParseSkillCornerTracking(std::string_view tracking_jsonl,
+                                              std::string_view metadata_json,
+                                              std::string_view tracking_source,
+                                              std::string_view metadata_source) {
+  using nlohmann::json;
+  const std::string tsrc(tracking_source), msrc(metadata_source);
+  json meta = json::parse(metadata_json, nullptr, false);
+  if (meta.is_discarded() || !meta.is_object())
+    return ParseError(msrc + ": not a JSON object (SkillCorner meta data)");
+  auto number = [&](const json& obj, const char* key) -> std::optional<double> {
+    auto it = obj.find(key);
+    if (it == obj.end() || !it->is_number()) return std::nullopt;
+    return it->get<double>();
+  };
+  TrackingData data;
+  data.source = tsrc;
+  auto length = number(meta, "pitch_length");
+  auto width = number(meta, "pitch_width");
+  if (!length || !width)
+    return ParseError(msrc +
+                      ": no numeric pitch_length and pitch_width (not SkillCorner meta data)");
+  data.pitch_length_m = *length;
+  data.pitch_width_m = *width;
+  TL_RETURN_IF_ERROR(CheckPitch(data, msrc));
+  auto team_id = [&](const char* key) -> std::optional<long long> {
+    auto it = meta.find(key);
+    if (it == meta.end() || !it->is_object() || !it->contains("id") || !(*it)["id"].is_number())
+      return std::nullopt;
+    return (*it)["id"].get<long long>();
+  };
+  const auto home = team_id("home_team"), away = team_id("away_team");
+  if (!home || !away) return ParseError(msrc + ": home_team.id and away_team.id are required");
+  std::map<long long, int> player_index;
+  if (!meta.contains("players") || !meta["players"].is_array())
+    return ParseError(msrc + ": no players array");
+  for (const auto& p : meta["players"]) {
+    auto id = number(p, "id");
+    auto team = number(p, "team_id");
+    if (!id || !team)
+      return ParseError(fmt::format("{}: player {}: needs numeric id and team_id", msrc,
+                                    player_index.size() + 1));
+    const auto tid = static_cast<long long>(*team);
+    if (tid != *home && tid != *away)
+      return ParseError(fmt::format("{}: player {}: team_id {} is neither home_team nor away_team",
+                                    msrc, static_cast<long long>(*id), tid));
+    PlayerInfo info;
+    info.id = std::to_string(static_cast<long long>(*id));
+    if (p.contains("short_name") && p["short_name"].is_string())
+      info.name = p["short_name"].get<std::string>();
+    if (info.name.empty()) info.name = info.id;
+    info.team = tid == *home ? TeamSide::kHome : TeamSide::kAway;
+    if (p.contains("player_role") && p["player_role"].is_object() &&
+        p["player_role"].value("acronym", "") == "GK")
+      info.role = PlayerRole::kGoalkeeper;
+    player_index[static_cast<long long>(*id)] = static_cast<int>(data.players.size());
+    data.players.push_back(std::move(info));
+  }
+  std::vector<std::optional<events::AttackDirection>> sides;
+  if (meta.contains("home_team_side") && meta["home_team_side"].is_array()) {
+    for (const auto& side : meta["home_team_side"]) {
+      auto d = side.is_string() ? events::AttackDirectionFromString(side.get<std::string>())
+                                : InvalidArgument("not a string");
+      if (!d)
+        return ParseError(
+            fmt::format("{}: home_team_side[{}]: expected left_to_right or "
+                        "right_to_left",
+                        msrc, sides.size()));
+      sides.push_back(*d);
+    }
+  }
+  const double half_l = data.pitch_length_m / 2, half_w = data.pitch_width_m / 2;
+  int line_no = 0;
+  for (auto line : Split(tracking_jsonl, '\n')) {
+    ++line_no;
+    if (Trim(line).empty()) continue;
+    const std::string where = fmt::format("{}:{}", tsrc, line_no);
+    json f = json::parse(line, nullptr, false);
+    if (f.is_discarded() || !f.is_object())
+      return ParseError(where + ": not a JSON object (truncated or malformed line)");
+    auto frame = number(f, "frame");
+    if (!frame) return ParseError(where + ": no numeric \"frame\"");
+    if (!f.contains("period") || f["period"].is_null()) continue;  // Not in a period.
+    auto period = number(f, "period");
+    if (!period || *period < 1 || *period > 4)
+      return ParseError(where + ": \"period\" must be 1 to 4 or null");
+    TrackingFrame out;
+    out.frame = static_cast<long long>(*frame);
+    out.period = static_cast<int>(*period);
+    out.time_s = static_cast<double>(out.frame) / kSkillCornerFrameRate;
+    if (f.contains("ball_data") && f["ball_data"].is_object()) {
+      auto bx = number(f["ball_data"], "x"), by = number(f["ball_data"], "y");
+      if (bx && by) out.ball = events::BallState{*bx + half_l, half_w - *by, std::nullopt};
+    }
+    if (f.contains("player_data")) {
+      if (!f["player_data"].is_array()) return ParseError(where + ": player_data is not an array");
+      int k = 0;
+      for (const auto& p : f["player_data"]) {
+        ++k;
+        auto id = number(p, "player_id");
+        auto x = number(p, "x"), y = number(p, "y");
+        if (!id || !x || !y)
+          return ParseError(
+              fmt::format("{}: player_data[{}]: needs numeric player_id, x and y", where, k - 1));
+        auto it = player_index.find(static_cast<long long>(*id));
+        if (it == player_index.end())
+          return ParseError(fmt::format("{}: player_data[{}]: player_id {} is not a player of {}",
+                                        where, k - 1, static_cast<long long>(*id), msrc));
+        out.players.push_back({it->second, *x + half_l, half_w - *y, 0, std::nullopt});
+      }
+    }
+    data.frames.push_back(std::move(out));
+  }
+  if (data.frames.empty()) return ParseError(tsrc + ": no frame with a period");
+  for (size_t i = 0; i < sides.size(); ++i) {
+    const int period = static_cast<int>(i) + 1;
+    const bool present = std::any_of(data.frames.begin(), data.frames.end(),
+                                     [&](const TrackingFrame& f) { return f.period == period; });
+    if (present && sides[i]) data.periods.push_back({period, *sides[i], true});
+  }
+  TL_RETURN_IF_ERROR(Finish(data, false));
+  return data;
+}
+
+Result<TrackingData> ReadSkillCornerTracking(const std::filesystem::path& tracking,
+                                             const std::filesystem::path& metadata) {
+  TL_ASSIGN_OR_RETURN(std::string text, ReadFileToString(tracking));
+  TL_ASSIGN_OR_RETURN(std::string meta, ReadFileToString(metadata));
+  return ParseSkillCornerTracking(text, meta, tracking.string(), metadata.string());
 }
 
 }  // namespace touchline::io

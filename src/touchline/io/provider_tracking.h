@@ -1,7 +1,8 @@
 // Readers of providers' tracking beyond Metrica (event_tracking.h) into the
 // events module's model: DFL / Sportec positional XML with its match
-// information XML, and TRACAB's .dat text with its XML metadata. Both convert
-// the provider's centred, y-up coordinates (Sportec metres, TRACAB
+// information XML, TRACAB's .dat text with its XML metadata, and SkillCorner
+// v3 JSON lines with their meta data JSON. All convert the provider's
+// centred, y-up coordinates (Sportec and SkillCorner metres, TRACAB
 // centimetres) to Touchline's pitch frame (doc/concepts.md): x = xc + L/2,
 // y = W/2 - yc. Times are frame number / frame rate, the provider's clock.
 // Malformed input and metadata that does not belong to the tracking are
@@ -53,5 +54,23 @@ Result<events::TrackingData> ParseTracabDat(std::string_view tracking_text,
                                             std::string_view metadata_xml,
                                             std::string_view tracking_source,
                                             std::string_view metadata_source);
+
+// SkillCorner v3 tracking: JSON lines {"frame", "timestamp", "period",
+// "ball_data": {"x", "y", "z"}, "player_data": [{"x", "y", "player_id"}]}
+// in metres from the centre spot, y up (kloppy: origin centre, y bottom to
+// top), with the match's meta data JSON ("pitch_length", "pitch_width",
+// "home_team"/"away_team" ids, "players" with "id", "team_id" and
+// "player_role" acronym "GK", "home_team_side" per period:
+// "left_to_right" / "right_to_left", taken as stated). SkillCorner is 10 Hz:
+// time_s = frame / 10 (kloppy's period starts for the fixture: 1 s and
+// 6097.7 s); the "timestamp" field is not used. Frames whose period is null
+// (before kick-off, half time) are skipped; a null ball is missing.
+inline constexpr double kSkillCornerFrameRate = 10;
+Result<events::TrackingData> ReadSkillCornerTracking(const std::filesystem::path& tracking,
+                                                     const std::filesystem::path& metadata);
+Result<events::TrackingData> ParseSkillCornerTracking(std::string_view tracking_jsonl,
+                                                      std::string_view metadata_json,
+                                                      std::string_view tracking_source,
+                                                      std::string_view metadata_source);
 
 }  // namespace touchline::io

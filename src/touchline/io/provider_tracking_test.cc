@@ -1,7 +1,7 @@
-// DFL/Sportec and TRACAB tracking readers on kloppy's fixtures
+// DFL/Sportec, TRACAB and SkillCorner tracking readers on kloppy's fixtures
 // (../shared/data/kloppy-testfiles, SOURCES.md). Expected values are
 // kloppy's own published test expectations (kloppy/tests/test_sportec.py,
-// test_tracab.py at PySport/kloppy), converted to Touchline's pitch frame
+// test_tracab.py, test_skillcorner.py at PySport/kloppy), converted to Touchline's pitch frame
 // (doc/concepts.md: x = xc + L/2, y = W/2 - yc for centred y-up data); where
 // a value is counted from the fixture instead, the comment says so.
 #include "touchline/io/provider_tracking.h"
@@ -253,6 +253,89 @@ TEST(TracabDat, InvalidInput) {
       "t.dat:1: player 1: home jersey 99 is not in the metadata m.xml");
   ExpectError(ParseTracabDat("5:1,14,1,5270,27,0;:0,0,0,0,H,Alive;:\n", meta, "t.dat", "m.xml"),
               "t.dat: no frame inside the periods of m.xml");
+}
+
+TEST(SkillCornerTracking, KloppyFixture) {
+  const auto meta = testing::RequireData("kloppy-testfiles/skillcorner_meta_data.json");
+  const auto raw = testing::RequireData("kloppy-testfiles/skillcorner_v3_raw_data.jsonl");
+  auto d = ReadSkillCornerTracking(raw, meta);
+  ASSERT_TRUE(d) << d.error().ToString();
+  EXPECT_DOUBLE_EQ(d->pitch_length_m, 105);  // kloppy: x from -52.5 to 52.5, y -34 to 34.
+  EXPECT_DOUBLE_EQ(d->pitch_width_m, 68);
+  // kloppy (test_correct_deserialization_v3): 27 records, the first frame 10,
+  // the last 60990; period 1 starts at 1 s, period 2 at 6097.7 s.
+  ASSERT_EQ(d->frames.size(), 27u);
+  EXPECT_EQ(d->frames.front().frame, 10);
+  EXPECT_EQ(d->frames.back().frame, 60990);
+  EXPECT_DOUBLE_EQ(d->frames.front().time_s, 1);
+  const auto second =
+      std::find_if(d->frames.begin(), d->frames.end(), [](const auto& f) { return f.period == 2; });
+  ASSERT_NE(second, d->frames.end());
+  EXPECT_NEAR(second->time_s, 6097.7, 1e-9);
+  // kloppy: record 10 has home goalkeeper "133" at (40.46, -0.58) and away
+  // goalkeeper "76" at (-41.97, -0.61), SkillCorner's centred metres.
+  const int home_gk = FindPlayer(*d, "133"), away_gk = FindPlayer(*d, "76");
+  ASSERT_GE(home_gk, 0);
+  ASSERT_GE(away_gk, 0);
+  EXPECT_EQ(d->players[static_cast<size_t>(home_gk)].team, TeamSide::kHome);
+  EXPECT_EQ(d->players[static_cast<size_t>(home_gk)].role, PlayerRole::kGoalkeeper);
+  EXPECT_EQ(d->players[static_cast<size_t>(away_gk)].team, TeamSide::kAway);
+  EXPECT_EQ(d->players[static_cast<size_t>(away_gk)].role, PlayerRole::kGoalkeeper);
+  const auto* h = InFrame(d->frames[10], home_gk);
+  const auto* a = InFrame(d->frames[10], away_gk);
+  ASSERT_NE(h, nullptr);
+  ASSERT_NE(a, nullptr);
+  EXPECT_NEAR(h->x_m, 40.46 + 52.5, 1e-9);
+  EXPECT_NEAR(h->y_m, 34 + 0.58, 1e-9);
+  EXPECT_NEAR(a->x_m, -41.97 + 52.5, 1e-9);
+  EXPECT_NEAR(a->y_m, 34 + 0.61, 1e-9);
+  // Frame 20's ball (0.0, -0.31) from the file; frames 10-19 have none.
+  EXPECT_FALSE(d->frames[0].ball);
+  ASSERT_TRUE(d->frames[10].ball);
+  EXPECT_NEAR(d->frames[10].ball->x_m, 52.5, 1e-9);
+  EXPECT_NEAR(d->frames[10].ball->y_m, 34.31, 1e-9);
+  // Directions as the meta data states them (home_team_side), consistent with
+  // the home goalkeeper standing at the right goal in period 1.
+  ASSERT_EQ(d->periods.size(), 2u);
+  EXPECT_EQ(d->Direction(TeamSide::kHome, 1), AttackDirection::kRightToLeft);
+  EXPECT_EQ(d->Direction(TeamSide::kHome, 2), AttackDirection::kLeftToRight);
+  for (const auto& p : d->periods) EXPECT_TRUE(p.from_metadata);
+
+  auto format = SniffTrackingFormat(raw);
+  ASSERT_TRUE(format) << format.error().ToString();
+  EXPECT_EQ(*format, TrackingFormat::kSkillCorner);
+  auto e = ReadTrackingForEvents(raw, meta, std::nullopt);
+  ASSERT_TRUE(e) << e.error().ToString();
+  EXPECT_EQ(e->frames.size(), 27u);
+}
+
+TEST(SkillCornerTracking, InvalidInput) {
+  const auto meta_path = testing::RequireData("kloppy-testfiles/skillcorner_meta_data.json");
+  const auto raw_path = testing::RequireData("kloppy-testfiles/skillcorner_v3_raw_data.jsonl");
+  const std::string meta = Read(meta_path), raw = Read(raw_path);
+  ExpectError(ReadSkillCornerTracking(raw_path.parent_path() / "no-such.jsonl", meta_path),
+              "no-such.jsonl");
+  ExpectError(ReadTrackingForEvents(raw_path, std::nullopt, std::nullopt), "needs --metadata");
+  // Wrong metadata: DFL XML; a JSON without the pitch.
+  ExpectError(
+      ParseSkillCornerTracking(raw, Read(testing::RequireData("kloppy-testfiles/sportec_meta.xml")),
+                               "t.jsonl", "m.json"),
+      "m.json: not a JSON object");
+  ExpectError(ParseSkillCornerTracking(raw, "{\"players\": []}", "t.jsonl", "m.json"),
+              "m.json: no numeric pitch_length");
+  // A truncated line names the file and line.
+  const size_t third = raw.find('\n', raw.find('\n') + 1);
+  ExpectError(ParseSkillCornerTracking(raw.substr(0, third + 30), meta, "t.jsonl", "m.json"),
+              "t.jsonl:3: not a JSON object (truncated or malformed line)");
+  // A player the meta data does not list (the raw data of another match).
+  ExpectError(
+      ParseSkillCornerTracking("{\"frame\": 5, \"period\": 1, \"ball_data\": {}, \"player_data\": "
+                               "[{\"x\": 1, \"y\": 2, \"player_id\": 9999}]}\n",
+                               meta, "t.jsonl", "m.json"),
+      "t.jsonl:1: player_data[0]: player_id 9999 is not a player of m.json");
+  ExpectError(
+      ParseSkillCornerTracking("{\"frame\": 5, \"period\": null}\n", meta, "t.jsonl", "m.json"),
+      "t.jsonl: no frame with a period");
 }
 
 }  // namespace
