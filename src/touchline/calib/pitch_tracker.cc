@@ -435,4 +435,25 @@ Result<PitchTrackState> PitchTracker::Track(const cv::Mat& bgr, const std::vecto
   return state;
 }
 
+void PitchTracker::SaveState(StateWriter& out) const {
+  out.Section("pitch_tracker");
+  out.Mat(previous_gray_);
+  out.Pod(scale_);
+  out.Pod(frame_size_);
+  out.Pod(current_);
+  out.Pod(last_);
+  out.Pod(last_alignment_);
+}
+
+Status PitchTracker::LoadState(StateReader& in) {
+  in.Section("pitch_tracker");
+  in.Mat(&previous_gray_);
+  in.Pod(&scale_);
+  in.Pod(&frame_size_);
+  in.Pod(&current_);
+  in.Pod(&last_);
+  in.Pod(&last_alignment_);
+  return in.status();
+}
+
 }  // namespace touchline

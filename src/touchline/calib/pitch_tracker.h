@@ -21,6 +21,7 @@
 #include "touchline/geometry/homography.h"
 #include "touchline/geometry/pitch_model.h"
 #include "touchline/math/box.h"
+#include "touchline/math/state_io.h"
 #include "touchline/util/status.h"
 
 namespace touchline {
@@ -154,6 +155,11 @@ class PitchTracker {
                                 bool use_lines = true);
   // Forgets the calibration (after a camera cut).
   void Reset();
+  // The whole state (previous frame, homographies) for a checkpoint
+  // (math/state_io.h); LoadState into a tracker made with the same pitch
+  // and options continues exactly as the saved one would have.
+  void SaveState(StateWriter& out) const;
+  Status LoadState(StateReader& in);
   bool HasCalibration() const { return current_.has_value(); }
   // The last homography, also after Reset (a starting guess for re-anchoring).
   const std::optional<Homography>& LastHomography() const { return last_; }

@@ -100,8 +100,9 @@ int RunAnalyzeCommand(const std::vector<std::string>& args) {
   FlagParser parser(
       "touchline analyze VIDEO --out DIR [--mode postmatch|realtime] [--calibration calib.json] "
       "[--no-auto-calibration] [--model M] [--detections FILE] [--config FILE] [--max-frames N] "
-      "[--size WxH] [--detection-hz HZ] [--live] [--no-threads] [--no-videos] [--pose] [--overwrite] "
-      "[--json]",
+      "[--size WxH] [--detection-hz HZ] [--live] [--no-threads] [--no-videos] [--pose] "
+      "[--overwrite] "
+      "[--checkpoint-every SECONDS] [--resume] [--json]",
       "Video in, tracking data in pitch metres out: tracks.csv, MOTChallenge results, "
       "SoccerNet game-state JSON, annotated.mp4, radar.mp4 and summary.json in DIR.");
   parser.AddPositional("VIDEO", &video, "video file, image folder or stream URL");
@@ -140,6 +141,14 @@ int RunAnalyzeCommand(const std::vector<std::string>& args) {
   bool overwrite = false;
   parser.AddBool("overwrite", &overwrite,
                  "replace the outputs of an earlier run in DIR (only those files)");
+  std::optional<double> checkpoint_every;
+  parser.AddOptionalDouble("checkpoint-every", &checkpoint_every,
+                           "post-match: write a checkpoint every SECONDS of video (default 300; "
+                           "0 = none), for --resume");
+  bool resume = false;
+  parser.AddBool("resume", &resume,
+                 "continue the killed, failed or interrupted run in DIR from its last checkpoint "
+                 "(same video, model and options; same rows as an uninterrupted run)");
   bool pose = false, pose_flip = false;
   std::optional<std::string> pose_model, fatigue_early, fatigue_late;
   parser.AddBool("pose", &pose,
@@ -207,6 +216,9 @@ int RunAnalyzeCommand(const std::vector<std::string>& args) {
     *window = *w;
   }
   options.overwrite = overwrite;
+  options.resume = resume;
+  if (checkpoint_every) options.checkpoint_every_s = *checkpoint_every;
+  if (config) options.config_file = *config;
   InstallAnalyzeStopHandlers();
   auto summary = RunAnalyze(options, &g_analyze_stop);
   if (!summary) return ReportError(summary.error());

@@ -8,6 +8,7 @@
 #include "touchline/pipeline/ball_stage.h"
 #include "touchline/pipeline/calibrate_stage.h"
 #include "touchline/pipeline/carry_stage.h"
+#include "touchline/pipeline/checkpoint.h"
 #include "touchline/pipeline/cut_stage.h"
 #include "touchline/pipeline/decode_stage.h"
 #include "touchline/pipeline/detect_stage.h"
@@ -132,6 +133,130 @@ RenderStageOptions RenderOptions(const AnalyzeOptions& o) {
   return r;
 }
 
+// The options and inputs that shape the rows of pass one, as a flat object
+// (a checkpoint keeps it; a resumed run must match it key by key). The
+// post-match passes and the videos run after the checkpoint in any case,
+// so their options may change on --resume.
+OrderedJson RowShapingJson(const AnalyzeOptions& o) {
+  OrderedJson j;
+  j["video"] = InputFingerprint(o.video);
+  j["mode"] = std::string(ToString(o.mode));
+  j["model"] = InputFingerprint(o.model);
+  const std::filesystem::path card =
+      std::filesystem::path(o.model).replace_extension("").string() + ".card.json";
+  std::error_code ec;
+  j["model_card"] = std::filesystem::exists(card, ec) ? InputFingerprint(card.string()) : nullptr;
+  // The default size is fitted to the frame later (FitInputToFrame): the
+  // video's fingerprint decides it.
+  j["input_size_px"] =
+      o.input_size_default ? Json("default") : Json::array({o.input_width_px, o.input_height_px});
+  j["detections"] = InputFingerprint(o.detections);
+  j["calibration"] = InputFingerprint(o.calibration);
+  j["config"] = InputFingerprint(o.config_file);
+  j["auto_calibration"] = o.auto_calibration;
+  j["auto_calibration_interval_frames"] = o.auto_calibration_interval_frames;
+  j["max_frames"] = o.max_frames;
+  j["detection_hz"] = o.detection_hz;
+  j["line_refine_interval_frames"] = o.line_refine_interval_frames;
+  j["tracker"] = std::string(ToString(o.tracker.kind));
+  j["max_player_speed_mps"] = o.max_player_speed_mps;
+  j["max_ball_speed_mps"] = o.max_ball_speed_mps;
+  j["max_ball_jump_px"] = o.max_ball_jump_px;
+  j["ball_max_lost_ms"] = o.ball_max_lost_ms;
+  j["ball_tracker"] = std::string(ToString(o.ball_tracker));
+  j["ball_window"] = o.ball_window;
+  j["smoothing_window_ms"] = o.smoothing_window_ms;
+  j["team_fit_samples"] = o.team_fit_samples;
+  j["team_fit_min_frames"] = o.team_fit_min_frames;
+  return j;
+}
+
+// Where a resumed run continues: the folder holding the earlier run's row
+// files and checkpoint (its staging folder after a kill, or --out after a
+// run that ended failed or interrupted), and the checkpoint.
+struct ResumePoint {
+  std::filesystem::path dir;
+  bool in_staging = true;
+  Checkpoint checkpoint;
+  long long frames = 0;
+  WriteOffsets offsets;
+};
+
+// Finds the run to continue in --out and checks that this run may continue
+// it; changes nothing on the disk, so a refusal leaves every file as it was.
+Result<ResumePoint> FindResumePoint(const AnalyzeOptions& o, const RunFolder& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<fs::path> candidates;
+  for (const auto& dir : folder.left_staging()) {
+    if (fs::exists(dir / kCheckpointFile, ec)) candidates.push_back(dir);
+  }
+  const fs::path out = folder.out_dir();
+  if (fs::exists(out / kCheckpointFile, ec)) candidates.push_back(out);
+  if (candidates.empty()) {
+    std::string why = "no run in it wrote a checkpoint";
+    if (auto summary = ReadJsonFile((out / "summary.json").string());
+        summary && summary->value("status", std::string()) == "complete") {
+      why = "it holds a complete run";
+    }
+    return FailedPrecondition(fmt::format(
+        "--resume: nothing to resume in '{}': {} (a post-match run writes a checkpoint every "
+        "--checkpoint-every seconds of video)",
+        out.string(), why));
+  }
+  if (candidates.size() > 1) {
+    std::string list;
+    for (const auto& c : candidates) {
+      auto ck = ReadCheckpoint(c / kCheckpointFile);
+      list += fmt::format(
+          "\n  '{}' ({})", c.string(),
+          ck ? fmt::format("frame {}", ck->manifest.value("frames", 0LL)) : ck.error().message);
+    }
+    return FailedPrecondition(fmt::format(
+        "--resume: '{}' holds checkpoints of {} runs; delete the ones not to continue:{}",
+        out.string(), candidates.size(), list));
+  }
+  ResumePoint r;
+  r.dir = candidates.front();
+  r.in_staging = r.dir != out;
+  TL_ASSIGN_OR_RETURN(r.checkpoint, ReadCheckpoint(r.dir / kCheckpointFile));
+  const OrderedJson& m = r.checkpoint.manifest;
+  const std::string build = BuildIdentity();
+  if (m.value("build", std::string()) != build) {
+    return FailedPrecondition(fmt::format(
+        "--resume: the checkpoint in '{}' was written by another touchline build ({}; this is {}); "
+        "its stage state is read back by the same build only. Run that build, or start again "
+        "with --overwrite",
+        r.dir.string(), m.value("build", std::string("unknown")), build));
+  }
+  const auto differences = Differences(m.value("run", OrderedJson::object()), RowShapingJson(o));
+  if (!differences.empty()) {
+    std::string list;
+    for (const auto& d : differences) list += "\n  " + d;
+    return FailedPrecondition(fmt::format(
+        "--resume: this run differs from the one checkpointed in '{}' (run it with the same "
+        "video, model and options, or start again with --overwrite):{}",
+        r.dir.string(), list));
+  }
+  r.frames = m.value("frames", 0LL);
+  r.offsets.frames_bytes = m.value("frames_csv_bytes", static_cast<uint64_t>(0));
+  r.offsets.raw_bytes = m.value("tracks_pass1_csv_bytes", static_cast<uint64_t>(0));
+  if (r.frames <= 0) {
+    return ParseError(
+        fmt::format("checkpoint '{}' holds no frames", (r.dir / kCheckpointFile).string()));
+  }
+  for (const auto& [name, bytes] : {std::pair{"frames.csv", r.offsets.frames_bytes},
+                                    std::pair{"tracks_pass1.csv", r.offsets.raw_bytes}}) {
+    const auto size = fs::file_size(r.dir / name, ec);
+    if (ec || size < bytes) {
+      return FailedPrecondition(fmt::format(
+          "--resume: '{}' is {} ({} bytes at the checkpoint); the run cannot be continued",
+          (r.dir / name).string(), ec ? "missing" : fmt::format("{} bytes", size), bytes));
+    }
+  }
+  return r;
+}
+
 // What the online pass leaves for the post-match passes and summary.json.
 struct OnlineResult {
   PitchModel pitch;
@@ -142,8 +267,8 @@ struct OnlineResult {
 
 // The online pass (stage.h): every frame through the stages, rows written
 // as they go.
-Status RunOnline(const AnalyzeOptions& o, const StopFlag* stop, AnalyzeSummary& summary,
-                 OnlineResult* out) {
+Status RunOnline(const AnalyzeOptions& o, const StopFlag* stop, const ResumePoint* resume,
+                 AnalyzeSummary& summary, OnlineResult* out) {
   const bool realtime = o.mode == AnalyzeMode::kRealTime;
   DecodeStageOptions decode_options;
   decode_options.video = o.video;
@@ -204,6 +329,7 @@ Status RunOnline(const AnalyzeOptions& o, const StopFlag* stop, AnalyzeSummary& 
   write_options.pitch_length_m = pitch.length_m();
   write_options.pitch_width_m = pitch.width_m();
   write_options.stats = Stats(o);
+  if (resume) write_options.resume_at = resume->offsets;
   TL_ASSIGN_OR_RETURN(auto write, WriteStage::Open(write_options));
   std::optional<RenderStage> render;
   if (realtime && o.write_videos) render.emplace(RenderOptions(o), pitch, o.out_dir, info.fps);
@@ -218,13 +344,83 @@ Status RunOnline(const AnalyzeOptions& o, const StopFlag* stop, AnalyzeSummary& 
   stages.on_frame = [&](const FrameWork&) {
     if (render && team.fitted_now()) render->SetStyle(StyleFor(team.model()));
   };
+  OnlinePassReport report;
+  // Checkpoints (post-match pass one): every checkpoint_every_s of video.
+  const bool checkpoints = !realtime && !o.live && o.checkpoint_every_s > 0;
+  const double every_ms = 1000.0 * o.checkpoint_every_s;
+  double next_checkpoint_ms = every_ms;  // Video time since the first frame.
+  const OrderedJson run_json = checkpoints ? RowShapingJson(o) : OrderedJson();
+  const std::string build = checkpoints ? BuildIdentity() : std::string();
+  if (resume) {
+    // Every stage of the main thread as it was after the checkpoint's
+    // frame; decode, cut detection and the detection plan by going over
+    // the frames before it again.
+    const OrderedJson& m = resume->checkpoint.manifest;
+    StateReader in(resume->checkpoint.state, (resume->dir / kCheckpointFile).string());
+    TL_RETURN_IF_ERROR(policy.LoadCalibrationState(in));
+    TL_RETURN_IF_ERROR(carry.LoadState(in));
+    TL_RETURN_IF_ERROR(calibrate.LoadState(in));
+    TL_RETURN_IF_ERROR(track->LoadState(in));
+    TL_RETURN_IF_ERROR(team.LoadState(in));
+    TL_RETURN_IF_ERROR(ball.LoadState(in));
+    TL_RETURN_IF_ERROR(write->LoadState(in));
+    in.End();
+    TL_RETURN_IF_ERROR(in.status());
+    report.frames = resume->frames;
+    report.first_ms = m.value("first_ms", 0.0);
+    report.last_ms = m.value("last_ms", 0.0);
+    report.last_step_ms = m.value("last_step_ms", 40.0);
+    summary.checkpoints_written = m.value("checkpoints", 0LL);
+    summary.resumed_from_frame = resume->frames;
+    next_checkpoint_ms =
+        every_ms > 0 ? (std::floor((report.last_ms - report.first_ms) / every_ms) + 1) * every_ms
+                     : 0;
+    LogInfo("resume: continuing after frame {} ({:.1f} s of video) from '{}'", resume->frames,
+            (report.last_ms - report.first_ms) / 1000.0, resume->dir.string());
+    const double t_skip = MonotonicSeconds();
+    TL_RETURN_IF_ERROR(SkipOnlinePass(stages, resume->frames));
+    summary.stage_ms["resume_skip"] += 1000.0 * (MonotonicSeconds() - t_skip);
+  }
+  if (checkpoints) {
+    stages.after_frame = [&](const FrameWork& work, const OnlinePassReport& so_far) -> Status {
+      if (work.frame.time_ms - so_far.first_ms < next_checkpoint_ms) return OkStatus();
+      const double t = MonotonicSeconds();
+      TL_ASSIGN_OR_RETURN(WriteOffsets offsets, write->Sync());
+      StateWriter state;
+      policy.SaveCalibrationState(state);
+      carry.SaveState(state);
+      calibrate.SaveState(state);
+      track->SaveState(state);
+      team.SaveState(state);
+      ball.SaveState(state);
+      write->SaveState(state);
+      Checkpoint c;
+      c.manifest["build"] = build;
+      c.manifest["frames"] = so_far.frames;
+      c.manifest["last_frame"] = work.frame.index;
+      c.manifest["video_s"] = (work.frame.time_ms - so_far.first_ms) / 1000.0;
+      c.manifest["first_ms"] = so_far.first_ms;
+      c.manifest["last_ms"] = so_far.last_ms;
+      c.manifest["last_step_ms"] = so_far.last_step_ms;
+      c.manifest["frames_csv_bytes"] = offsets.frames_bytes;
+      c.manifest["tracks_pass1_csv_bytes"] = offsets.raw_bytes;
+      c.manifest["checkpoints"] = summary.checkpoints_written + 1;
+      c.manifest["run"] = run_json;
+      c.state = state.bytes();
+      TL_RETURN_IF_ERROR(WriteCheckpoint(std::filesystem::path(o.out_dir) / kCheckpointFile, c));
+      ++summary.checkpoints_written;
+      summary.checkpoint_ms += 1000.0 * (MonotonicSeconds() - t);
+      next_checkpoint_ms =
+          (std::floor((work.frame.time_ms - so_far.first_ms) / every_ms) + 1) * every_ms;
+      return OkStatus();
+    };
+  }
   OnlinePassOptions pass_options;
   pass_options.threads = o.threads;
-  OnlinePassReport report;
   const Status pass = RunOnlinePass(stages, pass_options, stop, &summary.outcome, &report);
   summary.frames = report.frames;
   summary.decode = report.decode;
-  summary.stage_ms = report.stage_ms;
+  for (const auto& [k, v] : report.stage_ms) summary.stage_ms[k] += v;
   summary.cuts = cut.cuts();
   summary.calibrated_frames = calibrate.calibrated_frames();
   summary.auto_calibration_tries = calibrate.line_tries();
@@ -317,6 +513,11 @@ OrderedJson SummaryJson(const AnalyzeOptions& o, const AnalyzeSummary& summary,
   j["auto_calibration"] = {{"tries", summary.auto_calibration_tries},
                            {"accepted", summary.auto_calibrations}};
   j["rows"] = summary.rows;
+  j["checkpoints"] = {{"every_s", o.checkpoint_every_s},
+                      {"written", summary.checkpoints_written},
+                      {"write_ms", summary.checkpoint_ms},
+                      {"resumed_from_frame",
+                       summary.resumed_from_frame ? Json(*summary.resumed_from_frame) : Json()}};
   OrderedJson stages = OrderedJson::object();
   for (const auto& [stage, ms] : summary.stage_ms) {
     stages[stage] = {{"total", ms}, {"per_frame", ms / summary.frames}};
@@ -358,7 +559,8 @@ OrderedJson SummaryJson(const AnalyzeOptions& o, const AnalyzeSummary& summary,
 // The passes of one run, writing into o.out_dir (RunAnalyze's staging
 // folder). `summary` is filled as the run goes, so that a run that fails
 // can still say how far it got.
-Status RunPasses(AnalyzeOptions o, const StopFlag* stop, AnalyzeSummary& summary) {
+Status RunPasses(AnalyzeOptions o, const StopFlag* stop, const ResumePoint* resume,
+                 AnalyzeSummary& summary) {
   o.ApplyModeDefaults();
   TL_RETURN_IF_ERROR(o.Validate());
   const bool realtime = o.mode == AnalyzeMode::kRealTime;
@@ -367,7 +569,7 @@ Status RunPasses(AnalyzeOptions o, const StopFlag* stop, AnalyzeSummary& summary
   const double t_start = MonotonicSeconds();
 
   OnlineResult online;
-  TL_RETURN_IF_ERROR(RunOnline(o, stop, summary, &online));
+  TL_RETURN_IF_ERROR(RunOnline(o, stop, resume, summary, &online));
   if (summary.frames == 0) {
     return FailedPrecondition(summary.outcome.status == RunStatus::kInterrupted
                                   ? std::string("interrupted before the first frame")
@@ -441,15 +643,61 @@ OrderedJson FailedSummaryJson(const AnalyzeOptions& o, const AnalyzeSummary& sum
 Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o, const StopFlag* stop) {
   o.ApplyModeDefaults();
   TL_RETURN_IF_ERROR(o.Validate());
-  TL_ASSIGN_OR_RETURN(RunFolder folder, RunFolder::Open(o.out_dir, o.overwrite));
+  if (o.resume && o.overwrite) {
+    return InvalidArgument(
+        "analyze: --resume continues the run in --out and --overwrite starts a new one; give one");
+  }
+  std::optional<ResumePoint> resume;
+  std::optional<RunFolder> opened;
+  if (o.resume) {
+    TL_ASSIGN_OR_RETURN(RunFolder f, RunFolder::OpenForResume(o.out_dir));
+    opened.emplace(std::move(f));
+    TL_ASSIGN_OR_RETURN(ResumePoint r, FindResumePoint(o, *opened));
+    resume.emplace(std::move(r));
+    if (resume->in_staging) {
+      opened->UseStaging(resume->dir);
+    } else {
+      // A run that ended failed or interrupted: continue on copies of its
+      // row files, so that its outputs stay as they are until this run
+      // replaces them.
+      TL_RETURN_IF_ERROR(opened->CreateStaging());
+      opened->set_overwrite(true);
+      for (const char* name : {"frames.csv", "tracks_pass1.csv"}) {
+        std::error_code ec;
+        std::filesystem::copy_file(resume->dir / name, opened->staging_dir() / name, ec);
+        if (ec) {
+          opened->Discard();
+          return IoError(fmt::format("--resume: cannot copy '{}' into '{}': {}",
+                                     (resume->dir / name).string(), opened->staging_dir().string(),
+                                     ec.message()));
+        }
+      }
+    }
+  } else {
+    TL_ASSIGN_OR_RETURN(RunFolder f, RunFolder::Open(o.out_dir, o.overwrite));
+    opened.emplace(std::move(f));
+  }
+  RunFolder& folder = *opened;
   o.out_dir = folder.staging_dir().string();
   AnalyzeSummary summary;
-  const Status run = RunPasses(o, stop, summary);
+  const Status run = RunPasses(o, stop, resume ? &*resume : nullptr, summary);
   if (run) {
+    if (summary.outcome.status == RunStatus::kComplete) {
+      // Nothing left to resume.
+      std::error_code ec;
+      std::filesystem::remove(folder.staging_dir() / kCheckpointFile, ec);
+    }
     TL_RETURN_IF_ERROR(folder.Publish());
     return summary;
   }
-  if (summary.frames == 0) {
+  if (resume && resume->in_staging && summary.frames <= resume->frames) {
+    // Resuming failed before a new frame: the earlier run's folder stays
+    // as it was (its checkpoint still matches its row files).
+    Error error = run.error();
+    error.message += fmt::format(" (the run to resume is still in '{}')", resume->dir.string());
+    return std::unexpected(error);
+  }
+  if (summary.frames == 0 || (resume && summary.frames <= resume->frames)) {
     // Nothing processed (missing video, bad calibration, ...): nothing to
     // keep, and the folder stays as it was.
     folder.Discard();

@@ -42,6 +42,9 @@ struct AnalyzeSummary {
   // run returns its error instead (its summary.json says "failed").
   RunOutcome outcome;
   DecodeReport decode;          // Timestamp repairs, decode errors, truncation of the input.
+  long long checkpoints_written = 0;            // By this run and the runs it continues.
+  double checkpoint_ms = 0;                     // Writing them, in this process.
+  std::optional<long long> resumed_from_frame;  // --resume: frames of the checkpoint.
   OrderedJson json;             // The whole summary.json.
 };
 

@@ -46,6 +46,17 @@ Status AnalyzeOptions::Validate() const {
                                        input_width_px, input_height_px));
   }
   if (max_frames < 0) return InvalidArgument("analyze: max_frames must be >= 0");
+  if (!(checkpoint_every_s >= 0) || !std::isfinite(checkpoint_every_s)) {
+    return InvalidArgument("analyze: --checkpoint-every must be a number of seconds >= 0");
+  }
+  if (resume && mode != AnalyzeMode::kPostMatch) {
+    return InvalidArgument(
+        "analyze: --resume is for the post-match mode only (real time writes "
+        "no checkpoints)");
+  }
+  if (resume && live) {
+    return InvalidArgument("analyze: --resume cannot continue a --live run (its frames are gone)");
+  }
   if (team_fit_samples < 5) return InvalidArgument("analyze: team_fit_samples must be >= 5");
   if (team_fit_min_frames < 1) return InvalidArgument("analyze: team_fit_min_frames must be >= 1");
   if (!(max_player_speed_mps > 0)) return InvalidArgument("analyze: max_player_speed_mps must be > 0");

@@ -42,6 +42,14 @@ struct AnalyzeOptions {
   // without it such a folder is refused (pipeline/run_folder.h). Not a config
   // file key: replacing results is decided on the command line.
   bool overwrite = false;
+  // Post-match mode: a checkpoint every this many seconds of video (0 =
+  // none), so that --resume continues a run that was killed (checkpoint.h).
+  double checkpoint_every_s = 300.0;
+  // Continue the run of out_dir from its checkpoint instead of starting.
+  bool resume = false;
+  // The --config file the options were read from (fingerprinted by the
+  // checkpoint: its keys shape the rows); empty when none.
+  std::string config_file;
   AnalyzeMode mode = AnalyzeMode::kPostMatch;
   // calib.json (`touchline calibrate`) for the first frame; empty = find the
   // calibration from the pitch lines (auto_calibration below).

@@ -32,6 +32,15 @@ class BallStage : public Stage {
   // Forgets the ball; ball ids keep counting.
   void OnCut() override { tracker_->Reset(); }
   const BallTracker& tracker() const { return *tracker_; }
+  // The stage's state for a checkpoint (math/state_io.h; analyze --resume).
+  void SaveState(StateWriter& out) const {
+    out.Section("ball");
+    tracker_->SaveState(out);
+  }
+  Status LoadState(StateReader& in) {
+    in.Section("ball");
+    return tracker_->LoadState(in);
+  }
 
  private:
   std::unique_ptr<BallTracker> tracker_;

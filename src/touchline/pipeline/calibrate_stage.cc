@@ -298,4 +298,23 @@ Status CalibrateStage::Process(FrameWork& work) {
   return OkStatus();
 }
 
+void CalibrateStage::SaveState(StateWriter& out) const {
+  out.Section("calibrate");
+  tracker_.SaveState(out);
+  out.Pod(line_tries_);
+  out.Pod(line_calibrations_);
+  out.Pod(calibrated_frames_);
+  out.Pod(start_pending_);
+}
+
+Status CalibrateStage::LoadState(StateReader& in) {
+  in.Section("calibrate");
+  TL_RETURN_IF_ERROR(tracker_.LoadState(in));
+  in.Pod(&line_tries_);
+  in.Pod(&line_calibrations_);
+  in.Pod(&calibrated_frames_);
+  in.Pod(&start_pending_);
+  return in.status();
+}
+
 }  // namespace touchline

@@ -15,6 +15,7 @@
 #include "touchline/calib/pitch_tracker.h"
 #include "touchline/geometry/homography.h"
 #include "touchline/geometry/pitch_model.h"
+#include "touchline/math/state_io.h"
 #include "touchline/pipeline/stage.h"
 
 namespace touchline {
@@ -75,6 +76,11 @@ class CalibrateStage : public Stage {
   int line_tries() const { return line_tries_; }
   int line_calibrations() const { return line_calibrations_; }
   long long calibrated_frames() const { return calibrated_frames_; }
+  // The stage's state for a checkpoint (math/state_io.h; analyze --resume);
+  // not with options.background (real time, which writes no checkpoints:
+  // a calibration in flight in a thread cannot be saved).
+  void SaveState(StateWriter& out) const;
+  Status LoadState(StateReader& in);
 
  private:
   Status TryLast(FrameWork& work, const std::vector<Box>& people);

@@ -111,4 +111,21 @@ void CarryStage::OnCut() {
   previous_people_.clear();
 }
 
+void CarryStage::SaveState(StateWriter& out) const {
+  out.Section("carry");
+  out.Mat(previous_gray_);
+  out.PodVector(previous_people_);
+  out.Pod(carried_);
+  out.Pod(lost_);
+}
+
+Status CarryStage::LoadState(StateReader& in) {
+  in.Section("carry");
+  in.Mat(&previous_gray_);
+  in.PodVector(&previous_people_);
+  in.Pod(&carried_);
+  in.Pod(&lost_);
+  return in.status();
+}
+
 }  // namespace touchline

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "touchline/math/state_io.h"
 #include "touchline/pipeline/stage.h"
 
 namespace touchline {
@@ -48,6 +49,9 @@ class CarryStage : public Stage {
   void OnCut() override;
   long long carried_boxes() const { return carried_; }
   long long lost_boxes() const { return lost_; }
+  // The stage's state for a checkpoint (math/state_io.h; analyze --resume).
+  void SaveState(StateWriter& out) const;
+  Status LoadState(StateReader& in);
 
  private:
   CarryStageOptions options_;

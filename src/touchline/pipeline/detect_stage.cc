@@ -79,4 +79,13 @@ Status DetectStage::Process(FrameWork& work) {
   return OkStatus();
 }
 
+Status DetectStage::Skip(const FrameWork& work) {
+  if (!detector_) {
+    auto line = ReadLine(work.frame);
+    if (!line) return std::unexpected(line.error());
+  }
+  if (work.plan.detect) ++runs_;
+  return OkStatus();
+}
+
 }  // namespace touchline

@@ -34,6 +34,11 @@ class DetectStage : public Stage {
   // A live run drops frames: let the file skip the lines of frames that
   // never reach this stage (otherwise a gap is an error).
   void SkipDroppedFrames(bool skip) { skip_earlier_ = skip; }
+  // A frame before a checkpoint that a resumed run passes over (its
+  // results are in the checkpoint): counts a planned detector run without
+  // running the detector, and reads the frame's line of a detections file,
+  // so the stage stands where it stood when the checkpoint was taken.
+  Status Skip(const FrameWork& work);
 
  private:
   explicit DetectStage(DetectStageOptions options) : options_(std::move(options)) {}

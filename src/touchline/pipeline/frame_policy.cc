@@ -82,4 +82,23 @@ void FramePolicy::ObserveCalibration(const FrameWork& work) {
   last_valid_ = valid;
 }
 
+void FramePolicy::SaveCalibrationState(StateWriter& out) const {
+  out.Section("frame_policy");
+  out.Pod(frames_);
+  out.Pod(frames_since_refine_);
+  out.Pod(last_valid_);
+  out.Pod(misaligned_frames_);
+  out.Pod(frames_since_lines_);
+}
+
+Status FramePolicy::LoadCalibrationState(StateReader& in) {
+  in.Section("frame_policy");
+  in.Pod(&frames_);
+  in.Pod(&frames_since_refine_);
+  in.Pod(&last_valid_);
+  in.Pod(&misaligned_frames_);
+  in.Pod(&frames_since_lines_);
+  return in.status();
+}
+
 }  // namespace touchline

@@ -30,6 +30,7 @@
 // order), PlanCalibration/ObserveCalibration where the calibrate stage runs.
 #pragma once
 
+#include "touchline/math/state_io.h"
 #include "touchline/pipeline/stage.h"
 #include "touchline/util/status.h"
 
@@ -66,6 +67,13 @@ class FramePolicy {
   void ObserveCalibration(const FrameWork& work);
 
   long long detections_planned() const { return detections_planned_; }
+
+  // The calibration half's state for a checkpoint (math/state_io.h). The
+  // detection half is not saved: it runs ahead in the decode thread, and a
+  // resumed run rebuilds it by planning the frames before the checkpoint
+  // again (SkipOnlinePass, online_pass.h).
+  void SaveCalibrationState(StateWriter& out) const;
+  Status LoadCalibrationState(StateReader& in);
 
  private:
   FramePolicyOptions options_;

@@ -1,5 +1,7 @@
 #include "touchline/pipeline/online_pass.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -93,6 +95,25 @@ Status Prepare(const OnlineStages& st, Clock& clock, FrameWork& work) {
 
 }  // namespace
 
+Status SkipOnlinePass(const OnlineStages& st, long long frames) {
+  std::map<std::string, double> ms;
+  Clock clock(&ms);
+  Progress progress("resume: skip", frames);
+  for (long long i = 0; i < frames; ++i) {
+    TL_ASSIGN_OR_RETURN(auto work, Produce(st, clock));
+    if (!work) {
+      return FailedPrecondition(fmt::format(
+          "cannot resume: the video ended after {} frames, before the checkpoint's frame {}", i,
+          frames));
+    }
+    TL_RETURN_IF_ERROR(Prepare(st, clock, *work));
+    TL_RETURN_IF_ERROR(st.detect->Skip(*work));
+    progress.Update(i + 1);
+  }
+  progress.Finish();
+  return OkStatus();
+}
+
 Status RunOnlinePass(const OnlineStages& st, const OnlinePassOptions& options, const StopFlag* stop,
                      RunOutcome* outcome, OnlinePassReport* report) {
   TL_RETURN_IF_ERROR(options.Validate());
@@ -119,6 +140,7 @@ Status RunOnlinePass(const OnlineStages& st, const OnlinePassOptions& options, c
     if (st.on_frame) st.on_frame(work);
     ++report->frames;
     progress.Update(report->frames);
+    if (st.after_frame) TL_RETURN_IF_ERROR(st.after_frame(work, *report));
     return OkStatus();
   };
 

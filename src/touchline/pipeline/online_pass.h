@@ -57,6 +57,9 @@ struct OnlineStages {
   std::vector<Stage*> after;
   // Called after each frame's stages (e.g. to pass the team colours on).
   std::function<void(const FrameWork&)> on_frame;
+  // Called after on_frame with the pass so far (a checkpoint: analyze.cc);
+  // an error stops the run.
+  std::function<Status(const FrameWork&, const struct OnlinePassReport&)> after_frame;
 };
 
 struct OnlinePassReport {
@@ -68,9 +71,19 @@ struct OnlinePassReport {
   DecodeReport decode;
 };
 
+// A resumed run (analyze --resume): decodes the first `frames` frames again
+// and passes them through cut detection, the detection plan and the
+// detection stage's Skip, without detecting, so that the decoder (with its
+// timestamp repairs), the cut detector and the plan stand where they stood
+// after those frames; every later stage is restored from the checkpoint.
+// An error when the source ends before.
+Status SkipOnlinePass(const OnlineStages& stages, long long frames);
+
 // Runs the pass to the end of the source (or max_frames), a stop request
 // (recorded in *outcome) or the first error. *report is filled also when it
-// fails, with what got through.
+// fails, with what got through. A resumed run passes in the report of the
+// frames before its checkpoint (frames, first_ms, last_ms, last_step_ms),
+// which the pass continues.
 Status RunOnlinePass(const OnlineStages& stages, const OnlinePassOptions& options,
                      const StopFlag* stop, RunOutcome* outcome, OnlinePassReport* report);
 

@@ -32,6 +32,7 @@ const std::vector<std::string>& AnalyzeOutputFiles() {
       "biomechanics.csv",
       "events.json",
       "events.csv",
+      "checkpoint.bin",
       "summary.json",
   };
   return names;
@@ -51,6 +52,14 @@ bool IsIntermediate(const std::string& name) {
 }  // namespace
 
 Result<RunFolder> RunFolder::Open(const fs::path& out_dir, bool overwrite) {
+  return OpenImpl(out_dir, overwrite, false);
+}
+
+Result<RunFolder> RunFolder::OpenForResume(const fs::path& out_dir) {
+  return OpenImpl(out_dir, false, true);
+}
+
+Result<RunFolder> RunFolder::OpenImpl(const fs::path& out_dir, bool overwrite, bool resume) {
   RunFolder folder;
   folder.out_dir_ = out_dir;
   folder.overwrite_ = overwrite;
@@ -87,6 +96,9 @@ Result<RunFolder> RunFolder::Open(const fs::path& out_dir, bool overwrite) {
         fmt::format("cannot list output folder '{}': {}", out_dir.string(), ec.message()));
   }
   std::sort(outputs.begin(), outputs.end());
+  std::sort(stale.begin(), stale.end());
+  for (const auto& name : stale) folder.left_staging_.push_back(out_dir / name);
+  if (resume) return folder;
   if (!outputs.empty() && !overwrite) {
     std::string list;
     for (size_t i = 0; i < outputs.size() && i < 4; ++i) list += (i ? ", " : "") + outputs[i];
@@ -103,15 +115,20 @@ Result<RunFolder> RunFolder::Open(const fs::path& out_dir, bool overwrite) {
         "files are not needed)",
         (out_dir / name).string());
   }
+  TL_RETURN_IF_ERROR(folder.CreateStaging());
+  return folder;
+}
+
+Status RunFolder::CreateStaging() {
   std::string pattern =
-      (out_dir / fmt::format("{}{}-XXXXXX", kStagingPrefix, static_cast<long>(::getpid())))
+      (out_dir_ / fmt::format("{}{}-XXXXXX", kStagingPrefix, static_cast<long>(::getpid())))
           .string();
   if (::mkdtemp(pattern.data()) == nullptr) {
-    return IoError(fmt::format("cannot create a staging folder in '{}': {}", out_dir.string(),
+    return IoError(fmt::format("cannot create a staging folder in '{}': {}", out_dir_.string(),
                                std::strerror(errno)));
   }
-  folder.staging_dir_ = pattern;
-  return folder;
+  staging_dir_ = pattern;
+  return OkStatus();
 }
 
 RunFolder::RunFolder(RunFolder&& other) noexcept
@@ -119,7 +136,8 @@ RunFolder::RunFolder(RunFolder&& other) noexcept
       staging_dir_(std::move(other.staging_dir_)),
       overwrite_(other.overwrite_),
       created_out_dir_(other.created_out_dir_),
-      lock_fd_(other.lock_fd_) {
+      lock_fd_(other.lock_fd_),
+      left_staging_(std::move(other.left_staging_)) {
   other.lock_fd_ = -1;
 }
 

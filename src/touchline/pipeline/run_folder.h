@@ -30,6 +30,17 @@ class RunFolder {
   // Staging folders left by runs that were killed are kept (they may hold
   // the only copy of hours of work) and named in a warning.
   static Result<RunFolder> Open(const std::filesystem::path& out_dir, bool overwrite);
+  // For `analyze --resume`: creates and locks `out_dir` like Open but
+  // neither refuses its outputs nor creates a staging folder; the caller
+  // picks the run to continue and calls UseStaging or CreateStaging.
+  static Result<RunFolder> OpenForResume(const std::filesystem::path& out_dir);
+  // Staging folders left by earlier runs (found by Open or OpenForResume).
+  const std::vector<std::filesystem::path>& left_staging() const { return left_staging_; }
+  // Continues in a staging folder an earlier run left.
+  void UseStaging(const std::filesystem::path& dir) { staging_dir_ = dir; }
+  Status CreateStaging();
+  // Publish replaces the earlier run's outputs (a resumed interrupted run).
+  void set_overwrite(bool overwrite) { overwrite_ = overwrite; }
 
   RunFolder(RunFolder&& other) noexcept;
   RunFolder& operator=(RunFolder&&) = delete;
@@ -53,11 +64,14 @@ class RunFolder {
 
  private:
   RunFolder() = default;
+  static Result<RunFolder> OpenImpl(const std::filesystem::path& out_dir, bool overwrite,
+                                    bool resume);
 
   std::filesystem::path out_dir_, staging_dir_;
   bool overwrite_ = false;
   bool created_out_dir_ = false;
   int lock_fd_ = -1;  // The output folder, open and flock()ed for the run.
+  std::vector<std::filesystem::path> left_staging_;
 };
 
 }  // namespace touchline

@@ -99,4 +99,25 @@ Status TeamStage::Process(FrameWork& work) {
   return OkStatus();
 }
 
+void TeamStage::SaveState(StateWriter& out) const {
+  out.Section("team");
+  voter_.SaveState(out);
+  out.Pod(model_);
+  out.PodVector(samples_);
+  out.Pod(sample_frames_);
+  out.Pod(fitted_now_);
+  out.Pod(team_mean_x_);
+}
+
+Status TeamStage::LoadState(StateReader& in) {
+  in.Section("team");
+  TL_RETURN_IF_ERROR(voter_.LoadState(in));
+  in.Pod(&model_);
+  in.PodVector(&samples_);
+  in.Pod(&sample_frames_);
+  in.Pod(&fitted_now_);
+  in.Pod(&team_mean_x_);
+  return in.status();
+}
+
 }  // namespace touchline

@@ -13,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "touchline/math/state_io.h"
 #include "touchline/pipeline/stage.h"
 #include "touchline/team/team_classifier.h"
 #include "touchline/team/team_voter.h"
@@ -46,6 +47,9 @@ class TeamStage : public Stage {
   const std::optional<TeamModel>& model() const { return model_; }
   // True for the one frame at which the model was fitted.
   bool fitted_now() const { return fitted_now_; }
+  // The stage's state for a checkpoint (math/state_io.h; analyze --resume).
+  void SaveState(StateWriter& out) const;
+  Status LoadState(StateReader& in);
 
  private:
   TeamStageOptions options_;

@@ -92,4 +92,19 @@ Status TrackStage::Process(FrameWork& work) {
   return OkStatus();
 }
 
+void TrackStage::SaveState(StateWriter& out) const {
+  out.Section("track");
+  tracker_->SaveState(out);
+  motion_.SaveState(out);
+  out.PodMap(speeds_);
+}
+
+Status TrackStage::LoadState(StateReader& in) {
+  in.Section("track");
+  TL_RETURN_IF_ERROR(tracker_->LoadState(in));
+  TL_RETURN_IF_ERROR(motion_.LoadState(in));
+  in.PodMap(&speeds_);
+  return in.status();
+}
+
 }  // namespace touchline

@@ -14,6 +14,7 @@
 #include <memory>
 #include <unordered_map>
 
+#include "touchline/math/state_io.h"
 #include "touchline/pipeline/stage.h"
 #include "touchline/track/camera_motion.h"
 #include "touchline/track/tracker.h"
@@ -39,6 +40,9 @@ class TrackStage : public Stage {
   Status Process(FrameWork& work) override;
   // Forgets every track, the camera motion and the speeds; ids keep counting.
   void OnCut() override;
+  // The stage's state for a checkpoint (math/state_io.h; analyze --resume).
+  void SaveState(StateWriter& out) const;
+  Status LoadState(StateReader& in);
 
  private:
   explicit TrackStage(const TrackStageOptions& options)

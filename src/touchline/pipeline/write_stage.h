@@ -12,10 +12,17 @@
 #include <optional>
 #include <string>
 
+#include "touchline/math/state_io.h"
 #include "touchline/pipeline/outputs.h"
 #include "touchline/pipeline/stage.h"
 
 namespace touchline {
+
+// Where the row files of the post-match pass one stood at a checkpoint.
+struct WriteOffsets {
+  uint64_t frames_bytes = 0;  // frames.csv
+  uint64_t raw_bytes = 0;     // tracks_pass1.csv
+};
 
 struct WriteStageOptions {
   std::filesystem::path dir;  // Output folder (exists).
@@ -26,6 +33,9 @@ struct WriteStageOptions {
   double pitch_length_m = 105.0;
   double pitch_width_m = 68.0;
   StatsOptions stats;
+  // Resuming from a checkpoint (post-match only): the files are cut back to
+  // these sizes and appended to, instead of started afresh.
+  std::optional<WriteOffsets> resume_at;
   Status Validate() const;
 };
 
@@ -36,6 +46,12 @@ class WriteStage : public Stage {
   Status Process(FrameWork& work) override;
   // Completes the files; errors name the file.
   Status Close();
+  // Flushes the row files to the disk (fsync) and says how long they are,
+  // for a checkpoint; the state (rows, last record) goes with SaveState.
+  // Post-match only (real time writes the final outputs as it goes).
+  Result<WriteOffsets> Sync();
+  void SaveState(StateWriter& out) const;
+  Status LoadState(StateReader& in);
 
   // The record of the last frame written (for the renderer).
   const FrameRecord& last_record() const { return record_; }

@@ -7,6 +7,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "touchline/math/state_io.h"
 #include "touchline/team/team_classifier.h"
 #include "touchline/util/ids.h"
 #include "touchline/util/status.h"
@@ -43,6 +44,16 @@ class TeamVoter {
   void Forget(track_id_t track_id);
   void Clear();
   std::size_t size() const { return tracks_.size(); }
+  // The tallies, for a checkpoint (math/state_io.h).
+  void SaveState(StateWriter& out) const {
+    out.Section("team_voter");
+    out.PodMap(tracks_);
+  }
+  Status LoadState(StateReader& in) {
+    in.Section("team_voter");
+    in.PodMap(&tracks_);
+    return in.status();
+  }
 
  private:
   static constexpr int kClasses = 5;  // Every TeamClass but kUnknown.

@@ -89,6 +89,26 @@ class GreedyBallTracker final : public BallTracker {
     return row;
   }
 
+  void SaveState(StateWriter& out) const override {
+    out.Section("greedy_ball_tracker");
+    out.Pod(active_);
+    out.Pod(id_);
+    out.Pod(next_id_);
+    out.Pod(last_px_);
+    out.Pod(last_m_);
+    out.Pod(last_ms_);
+  }
+  Status LoadState(StateReader& in) override {
+    in.Section("greedy_ball_tracker");
+    in.Pod(&active_);
+    in.Pod(&id_);
+    in.Pod(&next_id_);
+    in.Pod(&last_px_);
+    in.Pod(&last_m_);
+    in.Pod(&last_ms_);
+    return in.status();
+  }
+
  private:
   GreedyBallOptions o_;
   bool active_ = false;

@@ -17,6 +17,7 @@
 
 #include "touchline/detect/detection.h"
 #include "touchline/geometry/homography.h"
+#include "touchline/math/state_io.h"
 #include "touchline/track/tracking_table.h"
 #include "touchline/util/ids.h"
 #include "touchline/util/status.h"
@@ -70,6 +71,9 @@ class BallTracker {
   virtual Result<std::optional<TrackingRow>> Update(const BallFrame& frame) = 0;
   // Forgets the ball (after a camera cut); ids keep counting.
   virtual void Reset() = 0;
+  // The whole state for a checkpoint (math/state_io.h); see Tracker.
+  virtual void SaveState(StateWriter& out) const = 0;
+  virtual Status LoadState(StateReader& in) = 0;
   // Forward passes of the window detector so far (0 without one).
   virtual long long WindowPasses() const { return 0; }
 };

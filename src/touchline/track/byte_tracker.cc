@@ -196,4 +196,35 @@ Result<std::vector<TrackState>> ByteTracker::Update(const std::vector<Detection>
   return out;
 }
 
+void ByteTracker::SaveState(StateWriter& out) const {
+  out.Section("byte_tracker");
+  out.Pod(static_cast<uint64_t>(tracks_.size()));
+  for (const auto& t : tracks_) {
+    t.core.Save(out);
+    out.Pod(t.state);
+    out.Pod(t.activated);
+  }
+  out.Pod(next_id_);
+  out.Pod(first_frame_);
+  out.Pod(last_time_ms_);
+}
+
+Status ByteTracker::LoadState(StateReader& in) {
+  in.Section("byte_tracker");
+  uint64_t n = 0;
+  in.Pod(&n);
+  tracks_.clear();
+  for (uint64_t i = 0; i < n && in.ok(); ++i) {
+    ByteTrack t;
+    t.core.Load(in);
+    in.Pod(&t.state);
+    in.Pod(&t.activated);
+    tracks_.push_back(t);
+  }
+  in.Pod(&next_id_);
+  in.Pod(&first_frame_);
+  in.Pod(&last_time_ms_);
+  return in.status();
+}
+
 }  // namespace touchline

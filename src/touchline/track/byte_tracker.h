@@ -23,6 +23,8 @@ class ByteTracker : public Tracker {
                                          const std::optional<cv::Matx23d>& image_from_previous) override;
   using Tracker::Update;
   void Reset() override;
+  void SaveState(StateWriter& out) const override;
+  Status LoadState(StateReader& in) override;
 
  private:
   enum class State { kTracked, kLost };

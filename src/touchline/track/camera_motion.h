@@ -8,12 +8,12 @@
 // association (Tracker::Update).
 #pragma once
 
+#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
 #include "touchline/math/box.h"
+#include "touchline/math/state_io.h"
 #include "touchline/util/status.h"
 
 namespace touchline {
@@ -67,6 +67,18 @@ class CameraMotionTracker {
   Result<CameraMotionEstimate> Process(const cv::Mat& frame, const std::vector<Box>& boxes);
   // Forget the previous frame (camera cut).
   void Reset() { previous_.release(); }
+  // The previous frame and boxes, for a checkpoint (math/state_io.h).
+  void SaveState(StateWriter& out) const {
+    out.Section("camera_motion");
+    out.Mat(previous_);
+    out.PodVector(previous_boxes_);
+  }
+  Status LoadState(StateReader& in) {
+    in.Section("camera_motion");
+    in.Mat(&previous_);
+    in.PodVector(&previous_boxes_);
+    return in.status();
+  }
 
  private:
   CameraMotionOptions options_;

@@ -440,6 +440,30 @@ class KalmanBallTracker final : public BallTracker {
     return row;
   }
 
+  void SaveState(StateWriter& out) const override {
+    out.Section("kalman_ball_tracker");
+    out.PodVector(hyps_);
+    out.Pod(next_lineage_);
+    out.Pod(output_lineage_);
+    out.PodMap(ids_);
+    out.Pod(next_id_);
+    out.Pod(window_passes_);
+    out.Pod(any_frame_);
+    out.Pod(last_frame_ms_);
+  }
+  Status LoadState(StateReader& in) override {
+    in.Section("kalman_ball_tracker");
+    in.PodVector(&hyps_);
+    in.Pod(&next_lineage_);
+    in.Pod(&output_lineage_);
+    in.PodMap(&ids_);
+    in.Pod(&next_id_);
+    in.Pod(&window_passes_);
+    in.Pod(&any_frame_);
+    in.Pod(&last_frame_ms_);
+    return in.status();
+  }
+
   KalmanBallOptions o_;
   Detector* window_ = nullptr;
   std::vector<Hypothesis> hyps_;

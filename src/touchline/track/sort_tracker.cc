@@ -122,4 +122,35 @@ Result<std::vector<TrackState>> SortTracker::Update(const std::vector<Detection>
   return out;
 }
 
+void SortTracker::SaveState(StateWriter& out) const {
+  out.Section("sort_tracker");
+  out.Pod(static_cast<uint64_t>(tracks_.size()));
+  for (const auto& t : tracks_) {
+    t.core.Save(out);
+    out.Pod(t.hit_streak);
+    out.Pod(t.matched_previous_frame);
+  }
+  out.Pod(next_id_);
+  out.Pod(frame_count_);
+  out.Pod(last_time_ms_);
+}
+
+Status SortTracker::LoadState(StateReader& in) {
+  in.Section("sort_tracker");
+  uint64_t n = 0;
+  in.Pod(&n);
+  tracks_.clear();
+  for (uint64_t i = 0; i < n && in.ok(); ++i) {
+    SortTrack t;
+    t.core.Load(in);
+    in.Pod(&t.hit_streak);
+    in.Pod(&t.matched_previous_frame);
+    tracks_.push_back(t);
+  }
+  in.Pod(&next_id_);
+  in.Pod(&frame_count_);
+  in.Pod(&last_time_ms_);
+  return in.status();
+}
+
 }  // namespace touchline

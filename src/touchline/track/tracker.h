@@ -6,15 +6,15 @@
 #pragma once
 
 #include <memory>
+#include <opencv2/core/matx.hpp>
 #include <optional>
 #include <string_view>
 #include <vector>
 
-#include <opencv2/core/matx.hpp>
-
 #include "touchline/detect/detection.h"
 #include "touchline/math/box.h"
 #include "touchline/math/kalman_filter.h"
+#include "touchline/math/state_io.h"
 #include "touchline/util/ids.h"
 #include "touchline/util/status.h"
 
@@ -124,6 +124,12 @@ class Tracker {
   // Forgets every track (after a camera cut); the next frame starts fresh.
   // Ids keep counting, so no id is ever reused.
   virtual void Reset() = 0;
+
+  // The whole state (tracks, Kalman states, id counter) for a checkpoint
+  // (math/state_io.h); LoadState into a tracker made with the same options
+  // continues exactly as the saved one would have.
+  virtual void SaveState(StateWriter& out) const = 0;
+  virtual Status LoadState(StateReader& in) = 0;
 };
 
 }  // namespace touchline

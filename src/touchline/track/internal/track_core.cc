@@ -102,4 +102,32 @@ void ApplyMotion(Track& track, const cv::Matx23d& image_from_previous) {
   KalmanApplyAffine(track.kf, image_from_previous);
 }
 
+void Track::Save(StateWriter& out) const {
+  out.Pod(id);
+  out.Pod(kf.mean.val);
+  out.Pod(kf.covariance);
+  out.Pod(state_time_ms);
+  out.Pod(first_seen_ms);
+  out.Pod(last_matched_ms);
+  out.Pod(score);
+  out.Pod(hits);
+  out.Pod(class_id);
+  out.Pod(role_votes);
+  out.Pod(detection_index);
+}
+
+void Track::Load(StateReader& in) {
+  in.Pod(&id);
+  in.Pod(&kf.mean.val);
+  in.Pod(&kf.covariance);
+  in.Pod(&state_time_ms);
+  in.Pod(&first_seen_ms);
+  in.Pod(&last_matched_ms);
+  in.Pod(&score);
+  in.Pod(&hits);
+  in.Pod(&class_id);
+  in.Pod(&role_votes);
+  in.Pod(&detection_index);
+}
+
 }  // namespace touchline::track_internal

@@ -37,6 +37,10 @@ struct Track {
   void Match(const Detection& d, int index, time_ms_t t, const KalmanFilterOptions& o);
   Role MajorityRole() const;
   TrackState Snapshot(TrackStatus status, time_ms_t now) const;
+
+  // Field by field for a checkpoint (cv::Vec is not trivially copyable).
+  void Save(StateWriter& out) const;
+  void Load(StateReader& in);
 };
 
 // Checks detections (finite values) and returns the indices of usable ones
