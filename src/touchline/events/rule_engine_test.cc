@@ -76,6 +76,9 @@ std::vector<const Event*> OfType(const std::vector<Event>& events, EventType typ
     if (e.type == type) out.push_back(&e);
   return out;
 }
+// The pointers point into `events`: a temporary would be gone before they
+// are read (Clang's AddressSanitizer caught a test doing so).
+std::vector<const Event*> OfType(std::vector<Event>&& events, EventType type) = delete;
 
 TEST(RuleEngine, PassBetweenTeamMates) {
   Scene s;
@@ -126,7 +129,8 @@ TEST(RuleEngine, KickOffAtThePeriodStartOnlyFromTheCentreSpot) {
   s.Add("H1", TeamSide::kHome, PlayerRole::kOutfield, 52.5, 34);
   s.Add("H2", TeamSide::kHome, PlayerRole::kOutfield, 45, 30);
   s.Ball({{0, 52.5, 34}, {1, 52.5, 34}, {1.5, 45, 30}, {2.5, 45, 30}});
-  auto kickoffs = OfType(Detect(s), EventType::kKickOff);
+  const auto events = Detect(s);
+  auto kickoffs = OfType(events, EventType::kKickOff);
   ASSERT_EQ(kickoffs.size(), 1u);
   EXPECT_EQ(kickoffs[0]->player, "H1");
   EXPECT_GT(kickoffs[0]->confidence, 0.9);
