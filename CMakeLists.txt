@@ -11,6 +11,9 @@ option(TOUCHLINE_BUILD_BENCH "Build benchmarks" ON)
 option(TOUCHLINE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 # libFuzzer targets (fuzz/, doc/testing.md): need Clang and the sanitizer build.
 option(TOUCHLINE_FUZZ "Build the libFuzzer targets in fuzz/ (Clang, with TOUCHLINE_SANITIZE)" OFF)
+# Precompiled system headers (cmake/TouchlineHelpers.cmake); scripts/build.sh
+# turns them on in the trees it configures (doc/testing.md "Build time").
+option(TOUCHLINE_PCH "Precompile the common system headers" OFF)
 
 if(TOUCHLINE_FUZZ AND NOT (TOUCHLINE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang"))
   message(FATAL_ERROR "TOUCHLINE_FUZZ needs TOUCHLINE_SANITIZE=ON and Clang (scripts/build.sh --sanitize-clang)")
@@ -50,6 +53,7 @@ if(TOUCHLINE_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+touchline_add_pch_hosts()
 add_subdirectory(src/touchline)
 
 if(TOUCHLINE_FUZZ)

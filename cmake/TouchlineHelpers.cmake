@@ -5,7 +5,22 @@
 # project root. Overridable at run time by TOUCHLINE_DATA_DIR / TOUCHLINE_MODEL_DIR.
 get_filename_component(TOUCHLINE_DEFAULT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
 
-function(touchline_apply_common_settings target)
+# Precompiled headers (TOUCHLINE_PCH, doc/testing.md "Build time"): the
+# system headers most translation units include (the standard library, fmt,
+# nlohmann, OpenCV core/imgproc; GoogleTest for tests), whose parsing is
+# most of the compile time of a typical file. Two headers are compiled once
+# per tree, one for libraries and programs and one for tests, by two small
+# host targets with the same flags; every other target reuses them
+# (REUSE_FROM). Only system headers are in them, so a change to Touchline's
+# own headers never rebuilds a precompiled header.
+set(TOUCHLINE_PCH_HEADERS
+  <algorithm> <array> <chrono> <cmath> <cstdint> <expected> <filesystem> <fstream> <functional>
+  <map> <memory> <mutex> <optional> <random> <set> <string> <string_view> <thread> <vector>
+  <fmt/format.h> <nlohmann/json.hpp> <opencv2/core.hpp> <opencv2/imgproc.hpp>)
+set(TOUCHLINE_PCH_TEST_HEADERS ${TOUCHLINE_PCH_HEADERS} <gtest/gtest.h> <gmock/gmock.h>)
+
+# Flags every Touchline target (and the precompiled-header hosts) compiles with.
+function(touchline_apply_flags target)
   target_compile_features(${target} PUBLIC cxx_std_23)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
@@ -18,6 +33,42 @@ function(touchline_apply_common_settings target)
     # fuzz targets (fuzz/) reuse the sanitizer build's objects; programs that
     # are not fuzz targets get the no-op callbacks of the sanitizer runtime.
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
+
+# The two precompiled-header hosts (called once, before the modules).
+function(touchline_add_pch_hosts)
+  if(NOT TOUCHLINE_PCH)
+    return()
+  endif()
+  set(host_source ${PROJECT_SOURCE_DIR}/cmake/pch_host.cc)
+  add_library(touchline_pch_lib STATIC ${host_source})
+  target_link_libraries(touchline_pch_lib PRIVATE fmt::fmt nlohmann_json::nlohmann_json opencv_core opencv_imgproc)
+  touchline_apply_flags(touchline_pch_lib)
+  target_precompile_headers(touchline_pch_lib PRIVATE ${TOUCHLINE_PCH_HEADERS})
+  if(TOUCHLINE_BUILD_TESTS)
+    add_library(touchline_pch_test STATIC ${host_source})
+    target_link_libraries(touchline_pch_test PRIVATE fmt::fmt nlohmann_json::nlohmann_json opencv_core opencv_imgproc
+                          GTest::gtest GTest::gmock)
+    touchline_apply_flags(touchline_pch_test)
+    target_precompile_headers(touchline_pch_test PRIVATE ${TOUCHLINE_PCH_TEST_HEADERS})
+  endif()
+endfunction()
+
+function(touchline_apply_common_settings target)
+  touchline_apply_flags(${target})
+  if(TOUCHLINE_PCH)
+    # The headers' include folders, for a compiler that finds the
+    # precompiled header unusable and reads the headers themselves.
+    target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    if(target STREQUAL "touchline_fuzz")
+      # -fsanitize=fuzzer differs from the hosts' flags: its own header.
+      target_precompile_headers(${target} PRIVATE ${TOUCHLINE_PCH_HEADERS})
+    elseif(target MATCHES "_test$" OR target STREQUAL "touchline_testing_main")
+      target_precompile_headers(${target} REUSE_FROM touchline_pch_test)
+    else()
+      target_precompile_headers(${target} REUSE_FROM touchline_pch_lib)
+    endif()
   endif()
 endfunction()
 

@@ -20,6 +20,9 @@ elif [ "${1:-}" = "--sanitize-clang" ]; then
   cmake_args=(-DCMAKE_CXX_COMPILER=clang++-16 -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1"
               -DTOUCHLINE_SANITIZE=ON -DTOUCHLINE_FUZZ=ON -DTOUCHLINE_BUILD_BENCH=OFF)
 fi
+# TOUCHLINE_PCH=1: precompiled system headers in a tree configured now
+# (doc/testing.md "Build time"; opt-in until a whole CI run has used them).
+if [ "${TOUCHLINE_PCH:-0}" = 1 ]; then cmake_args+=(-DTOUCHLINE_PCH=ON); fi
 generator=()
 if command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then
