@@ -273,14 +273,15 @@ int RunEvents(const std::vector<std::string>& args) {
       "events.json and events.csv (doc/formats.md).");
   parser.AddString("tracking", &tracking,
                    "tracking file: EPTS raw text, Metrica CSV (home file), DFL/Sportec "
-                   "positions XML, TRACAB .dat, SkillCorner v3 JSONL or tracks.csv",
+                   "positions XML, TRACAB .dat, SkillCorner v3 JSONL, PFF JSONL or tracks.csv",
                    true);
   parser.AddString("metadata", &metadata,
                    "EPTS metadata.xml (default: metadata.xml beside the tracking), the away "
                    "team's file for Metrica CSV, the DFL match information XML for sportec, "
-                   "the TRACAB XML metadata for tracab, the meta data JSON for skillcorner");
+                   "the TRACAB XML metadata for tracab, the meta data JSON for skillcorner, "
+                   "the metadata JSON for pff (rosters JSON beside it)");
   parser.AddString("format", &format,
-                   "metrica-epts, metrica-csv, sportec, tracab, skillcorner or touchline "
+                   "metrica-epts, metrica-csv, sportec, tracab, skillcorner, pff or touchline "
                    "(default: sniffed from the file)");
   parser.AddString("out", &out, "events.json to write (default events.json)");
   parser.AddString("csv", &csv, "events.csv to write (default: beside --out)");

@@ -96,19 +96,21 @@ std::string_view ToString(TrackingFormat format) {
       return "tracab";
     case TrackingFormat::kSkillCorner:
       return "skillcorner";
+    case TrackingFormat::kPff:
+      return "pff";
   }
   return "";
 }
 
 Result<TrackingFormat> TrackingFormatFromString(std::string_view name) {
-  for (auto f :
-       {TrackingFormat::kMetricaEpts, TrackingFormat::kMetricaCsv, TrackingFormat::kTouchlineTracks,
-        TrackingFormat::kSportecXml, TrackingFormat::kTracabDat, TrackingFormat::kSkillCorner}) {
+  for (auto f : {TrackingFormat::kMetricaEpts, TrackingFormat::kMetricaCsv,
+                 TrackingFormat::kTouchlineTracks, TrackingFormat::kSportecXml,
+                 TrackingFormat::kTracabDat, TrackingFormat::kSkillCorner, TrackingFormat::kPff}) {
     if (ToString(f) == name) return f;
   }
   return InvalidArgument(
       fmt::format("unknown tracking format '{}' (expected metrica-epts, metrica-csv, touchline, "
-                  "sportec, tracab or skillcorner)",
+                  "sportec, tracab, skillcorner or pff)",
                   name));
 }
 
@@ -132,6 +134,9 @@ Result<TrackingFormat> SniffTrackingFormat(const std::filesystem::path& path) {
   if (StartsWith(Trim(line), "{") && line.find("\"ball_data\"") != std::string::npos &&
       line.find("\"player_data\"") != std::string::npos)
     return TrackingFormat::kSkillCorner;
+  if (StartsWith(Trim(line), "{") && line.find("\"gameRefId\"") != std::string::npos &&
+      line.find("\"homePlayers") != std::string::npos)
+    return TrackingFormat::kPff;
   if (StartsWith(line, ",,,Home") || StartsWith(line, ",,,Away"))
     return TrackingFormat::kMetricaCsv;
   if (StartsWith(line, "frame,")) return TrackingFormat::kTouchlineTracks;
@@ -565,6 +570,19 @@ Result<TrackingData> ReadTrackingForEvents(const std::filesystem::path& path,
                                ": SkillCorner tracking needs --metadata (the match meta data "
                                "JSON)");
       return ReadSkillCornerTracking(path, *metadata);
+    case TrackingFormat::kPff: {
+      if (!metadata)
+        return InvalidArgument(path.string() +
+                               ": PFF tracking needs --metadata (the metadata JSON)");
+      std::string name = metadata->filename().string();
+      const auto pos = name.find("metadata");
+      if (pos == std::string::npos)
+        return InvalidArgument(metadata->string() +
+                               ": PFF: cannot find the rosters file (expected the metadata "
+                               "file's name with 'metadata' replaced by 'rosters')");
+      name.replace(pos, 8, "rosters");
+      return ReadPffTracking(path, *metadata, metadata->parent_path() / name);
+    }
   }
   return Unsupported("unknown tracking format");
 }

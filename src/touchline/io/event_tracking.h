@@ -16,16 +16,17 @@
 
 namespace touchline::io {
 
-// kSportecXml, kTracabDat and kSkillCorner are read by provider_tracking.h.
+// kSportecXml, kTracabDat, kSkillCorner and kPff are read by provider_tracking.h.
 enum class TrackingFormat {
   kMetricaEpts,
   kMetricaCsv,
   kTouchlineTracks,
   kSportecXml,
   kTracabDat,
-  kSkillCorner
+  kSkillCorner,
+  kPff
 };
-// "metrica-epts", "metrica-csv", "touchline", "sportec", "tracab", "skillcorner"
+// "metrica-epts", "metrica-csv", "touchline", "sportec", "tracab", "skillcorner", "pff"
 std::string_view ToString(TrackingFormat format);
 Result<TrackingFormat> TrackingFormatFromString(std::string_view name);
 
@@ -33,7 +34,8 @@ Result<TrackingFormat> TrackingFormatFromString(std::string_view name);
 // same with a ball part "x,y,z,speed,H|A,Alive|Dead" is TRACAB .dat, a
 // Metrica CSV starts with ",,,Home" or ",,,Away", a tracks.csv with its
 // header, DFL positions are XML with <PutDataRequest> and <Positions>,
-// SkillCorner JSON lines name "ball_data" and "player_data". The
+// SkillCorner JSON lines name "ball_data" and "player_data", PFF's
+// "gameRefId" and "homePlayers". The
 // error says what was seen.
 Result<TrackingFormat> SniffTrackingFormat(const std::filesystem::path& path);
 
@@ -83,7 +85,9 @@ Result<events::TrackingData> ParseTouchlineTracks(std::string_view text, std::st
 // halfway, averaged over the periods.
 void InferGoalkeepers(events::TrackingData& data);
 
-// Reads `path` in `format` (sniffed when empty). EPTS, Sportec, TRACAB and SkillCorner
+// Reads `path` in `format` (sniffed when empty). EPTS, Sportec, TRACAB,
+// SkillCorner and PFF (its metadata JSON; the rosters are the file of that
+// name with "metadata" replaced by "rosters")
 // need `metadata` (EPTS defaults to metadata.xml beside the tracking);
 // Metrica CSV takes the home file as `path` and the away file as `metadata`
 // (or finds "..._away.csv" / "Away" beside a "..._home.csv" / "Home" file).

@@ -225,7 +225,7 @@ TEST(TrackingFormat, SniffAndNames) {
   EXPECT_NE(odd.error().message.find("metadata.xml:1"), std::string::npos);
   for (auto f : {TrackingFormat::kMetricaEpts, TrackingFormat::kMetricaCsv,
                  TrackingFormat::kTouchlineTracks, TrackingFormat::kSportecXml,
-                 TrackingFormat::kTracabDat, TrackingFormat::kSkillCorner})
+                 TrackingFormat::kTracabDat, TrackingFormat::kSkillCorner, TrackingFormat::kPff})
     EXPECT_EQ(TrackingFormatFromString(ToString(f)).value(), f);
   EXPECT_FALSE(TrackingFormatFromString("statsperform"));
   // Metrica CSV finds its away file beside the home file.

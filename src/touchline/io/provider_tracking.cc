@@ -485,4 +485,158 @@ Result<TrackingData> ReadSkillCornerTracking(const std::filesystem::path& tracki
   return ParseSkillCornerTracking(text, meta, tracking.string(), metadata.string());
 }
 
+Result<TrackingData> ParsePffTracking(std::string_view tracking_jsonl,
+                                      std::string_view metadata_json, std::string_view rosters_json,
+                                      std::string_view tracking_source,
+                                      std::string_view metadata_source,
+                                      std::string_view rosters_source) {
+  using nlohmann::json;
+  const std::string tsrc(tracking_source), msrc(metadata_source), rsrc(rosters_source);
+  auto text = [](const json& obj, const char* key) -> std::string {
+    auto it = obj.find(key);
+    if (it == obj.end()) return "";
+    if (it->is_string()) return it->get<std::string>();
+    if (it->is_number_integer()) return std::to_string(it->get<long long>());
+    return "";
+  };
+  auto number = [](const json& obj, const char* key) -> std::optional<double> {
+    auto it = obj.find(key);
+    if (it == obj.end() || !it->is_number()) return std::nullopt;
+    return it->get<double>();
+  };
+  json meta = json::parse(metadata_json, nullptr, false);
+  if (meta.is_array() && meta.size() == 1) meta = meta[0];
+  if (meta.is_discarded() || !meta.is_object() || !meta.contains("homeTeam"))
+    return ParseError(msrc +
+                      ": not PFF metadata (a JSON object, or a one-element array, with "
+                      "homeTeam)");
+  TrackingData data;
+  data.source = tsrc;
+  const std::string home_id = meta["homeTeam"].is_object() ? text(meta["homeTeam"], "id") : "";
+  const std::string away_id =
+      meta.contains("awayTeam") && meta["awayTeam"].is_object() ? text(meta["awayTeam"], "id") : "";
+  if (home_id.empty() || away_id.empty())
+    return ParseError(msrc + ": homeTeam.id and awayTeam.id are required");
+  std::optional<double> length, width;
+  if (meta.contains("stadium") && meta["stadium"].is_object() &&
+      meta["stadium"].contains("pitches") && meta["stadium"]["pitches"].is_array() &&
+      !meta["stadium"]["pitches"].empty()) {
+    length = number(meta["stadium"]["pitches"][0], "length");
+    width = number(meta["stadium"]["pitches"][0], "width");
+  }
+  if (!length || !width) return ParseError(msrc + ": no stadium.pitches[0].length and width");
+  data.pitch_length_m = *length;
+  data.pitch_width_m = *width;
+  TL_RETURN_IF_ERROR(CheckPitch(data, msrc));
+
+  json rosters = json::parse(rosters_json, nullptr, false);
+  if (rosters.is_discarded() || !rosters.is_array())
+    return ParseError(rsrc + ": not a JSON array (PFF rosters)");
+  std::map<std::pair<TeamSide, std::string>, int> by_jersey;
+  for (size_t i = 0; i < rosters.size(); ++i) {
+    const json& r = rosters[i];
+    if (!r.is_object() || !r.contains("player") || !r["player"].is_object() ||
+        !r.contains("team") || !r["team"].is_object())
+      return ParseError(fmt::format("{}: entry {}: needs player and team objects", rsrc, i));
+    const std::string team = text(r["team"], "id");
+    if (team != home_id && team != away_id)
+      return ParseError(
+          fmt::format("{}: entry {}: team {} is neither homeTeam {} nor awayTeam {} "
+                      "of {}",
+                      rsrc, i, team, home_id, away_id, msrc));
+    PlayerInfo info;
+    info.id = text(r["player"], "id");
+    info.name = text(r["player"], "nickname");
+    if (info.name.empty()) info.name = info.id;
+    info.team = team == home_id ? TeamSide::kHome : TeamSide::kAway;
+    if (text(r, "positionGroupType") == "GK") info.role = PlayerRole::kGoalkeeper;
+    const std::string jersey = text(r, "shirtNumber");
+    if (info.id.empty() || jersey.empty())
+      return ParseError(fmt::format("{}: entry {}: needs player.id and shirtNumber", rsrc, i));
+    if (!by_jersey.emplace(std::pair{info.team, jersey}, static_cast<int>(data.players.size()))
+             .second)
+      return ParseError(fmt::format("{}: entry {}: {} shirt {} twice", rsrc, i,
+                                    events::ToString(info.team), jersey));
+    data.players.push_back(std::move(info));
+  }
+
+  const double half_l = data.pitch_length_m / 2, half_w = data.pitch_width_m / 2;
+  int line_no = 0;
+  for (auto line : Split(tracking_jsonl, '\n')) {
+    ++line_no;
+    if (Trim(line).empty()) continue;
+    const std::string where = fmt::format("{}:{}", tsrc, line_no);
+    json f = json::parse(line, nullptr, false);
+    if (f.is_discarded() || !f.is_object())
+      return ParseError(where + ": not a JSON object (truncated or malformed line)");
+    auto frame = number(f, "frameNum");
+    auto video_ms = number(f, "videoTimeMs");
+    if (!frame || !video_ms) return ParseError(where + ": needs numeric frameNum and videoTimeMs");
+    if (!f.contains("period") || f["period"].is_null()) continue;
+    auto period = number(f, "period");
+    if (!period || *period < 1 || *period > 4)
+      return ParseError(where + ": \"period\" must be 1 to 4 or null");
+    TrackingFrame out;
+    out.frame = static_cast<long long>(*frame);
+    out.period = static_cast<int>(*period);
+    out.time_s = *video_ms / 1000;
+    for (auto [key, side] : {std::pair{"homePlayersSmoothed", TeamSide::kHome},
+                             std::pair{"awayPlayersSmoothed", TeamSide::kAway}}) {
+      if (!f.contains(key) || f[key].is_null()) continue;
+      if (!f[key].is_array()) return ParseError(fmt::format("{}: {} is not an array", where, key));
+      for (size_t k = 0; k < f[key].size(); ++k) {
+        const json& p = f[key][k];
+        const std::string jersey = p.is_object() ? text(p, "jerseyNum") : "";
+        auto x = p.is_object() ? number(p, "x") : std::nullopt;
+        auto y = p.is_object() ? number(p, "y") : std::nullopt;
+        if (jersey.empty() || !x || !y)
+          return ParseError(
+              fmt::format("{}: {}[{}]: needs jerseyNum and numeric x, y", where, key, k));
+        auto it = by_jersey.find({side, jersey});
+        if (it == by_jersey.end())
+          return ParseError(fmt::format("{}: {}[{}]: {} jersey {} is not in the rosters {}", where,
+                                        key, k, events::ToString(side), jersey, rsrc));
+        out.players.push_back({it->second, *x + half_l, half_w - *y, 0, std::nullopt});
+      }
+    }
+    if (f.contains("ballsSmoothed") && f["ballsSmoothed"].is_object()) {
+      auto bx = number(f["ballsSmoothed"], "x"), by = number(f["ballsSmoothed"], "y");
+      if (bx && by) out.ball = events::BallState{*bx + half_l, half_w - *by, std::nullopt};
+    }
+    data.frames.push_back(std::move(out));
+  }
+  if (data.frames.empty()) return ParseError(tsrc + ": no frame with a period");
+  // Stated directions: period 1 (and 3) from the metadata, the next one the other way.
+  auto flip = [](events::AttackDirection d) {
+    return d == events::AttackDirection::kLeftToRight ? events::AttackDirection::kRightToLeft
+                                                      : events::AttackDirection::kLeftToRight;
+  };
+  std::map<int, events::AttackDirection> stated;
+  for (auto [key, first] :
+       {std::pair{"homeTeamStartLeft", 1}, std::pair{"homeTeamStartLeftExtraTime", 3}}) {
+    if (!meta.contains(key) || !meta[key].is_boolean()) continue;
+    const auto d = meta[key].get<bool>() ? events::AttackDirection::kLeftToRight
+                                         : events::AttackDirection::kRightToLeft;
+    stated[first] = d;
+    stated[first + 1] = flip(d);
+  }
+  for (const auto& [period, d] : stated) {
+    const bool present = std::any_of(data.frames.begin(), data.frames.end(),
+                                     [&](const TrackingFrame& f) { return f.period == period; });
+    if (present) data.periods.push_back({period, d, true});
+  }
+  TL_RETURN_IF_ERROR(Finish(data, false));
+  return data;
+}
+
+Result<TrackingData> ReadPffTracking(const std::filesystem::path& tracking,
+                                     const std::filesystem::path& metadata,
+                                     const std::filesystem::path& rosters) {
+  TL_ASSIGN_OR_RETURN(std::string text, ReadFileToString(tracking));
+  TL_ASSIGN_OR_RETURN(std::string meta, ReadFileToString(metadata));
+  TL_ASSIGN_OR_RETURN(std::string roster, ReadFileToString(rosters));
+  return ParsePffTracking(text, meta, roster, tracking.string(), metadata.string(),
+                          rosters.string());
+}
+
 }  // namespace touchline::io

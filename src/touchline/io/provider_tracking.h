@@ -1,12 +1,11 @@
 // Readers of providers' tracking beyond Metrica (event_tracking.h) into the
 // events module's model: DFL / Sportec positional XML with its match
-// information XML, TRACAB's .dat text with its XML metadata, and SkillCorner
-// v3 JSON lines with their meta data JSON. All convert the provider's
-// centred, y-up coordinates (Sportec and SkillCorner metres, TRACAB
-// centimetres) to Touchline's pitch frame (doc/concepts.md): x = xc + L/2,
-// y = W/2 - yc. Times are frame number / frame rate, the provider's clock.
-// Malformed input and metadata that does not belong to the tracking are
-// errors naming the file and line.
+// information XML, TRACAB's .dat text with its XML metadata, SkillCorner v3
+// JSON lines with their meta data JSON, and PFF FC JSON lines with their
+// metadata and rosters JSON. All convert the provider's centred, y-up
+// coordinates (metres; TRACAB centimetres) to Touchline's pitch frame (doc/concepts.md): x = xc +
+// L/2, y = W/2 - yc. Times are frame number / frame rate, the provider's clock. Malformed input and
+// metadata that does not belong to the tracking are errors naming the file and line.
 #pragma once
 
 #include <filesystem>
@@ -72,5 +71,27 @@ Result<events::TrackingData> ParseSkillCornerTracking(std::string_view tracking_
                                                       std::string_view metadata_json,
                                                       std::string_view tracking_source,
                                                       std::string_view metadata_source);
+
+// PFF FC tracking: JSON lines {"frameNum", "period", "videoTimeMs",
+// "homePlayersSmoothed"/"awayPlayersSmoothed": [{"jerseyNum", "x", "y"}],
+// "ballsSmoothed": {"x", "y", "z"} or null} in metres from the centre spot,
+// y up (the smoothed positions, as kloppy reads them), with the metadata
+// JSON ([{"homeTeam": {"id"}, "awayTeam", "stadium": {"pitches": [{"length",
+// "width"}]}, "homeTeamStartLeft", "homeTeamStartLeftExtraTime"}]) and the
+// rosters JSON ([{"player": {"id", "nickname"}, "shirtNumber",
+// "positionGroupType" ("GK" = goalkeeper), "team": {"id"}}]). time_s is
+// videoTimeMs / 1000 (PFF's video clock, increasing across periods).
+// Directions are stated: home attacks left to right in period 1 when
+// homeTeamStartLeft (period 3 by homeTeamStartLeftExtraTime) and the other
+// way in the period after. A null period or ball: skipped / missing.
+Result<events::TrackingData> ReadPffTracking(const std::filesystem::path& tracking,
+                                             const std::filesystem::path& metadata,
+                                             const std::filesystem::path& rosters);
+Result<events::TrackingData> ParsePffTracking(std::string_view tracking_jsonl,
+                                              std::string_view metadata_json,
+                                              std::string_view rosters_json,
+                                              std::string_view tracking_source,
+                                              std::string_view metadata_source,
+                                              std::string_view rosters_source);
 
 }  // namespace touchline::io

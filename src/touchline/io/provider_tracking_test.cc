@@ -1,9 +1,9 @@
-// DFL/Sportec, TRACAB and SkillCorner tracking readers on kloppy's fixtures
+// DFL/Sportec, TRACAB, SkillCorner and PFF tracking readers on kloppy's fixtures
 // (../shared/data/kloppy-testfiles, SOURCES.md). Expected values are
 // kloppy's own published test expectations (kloppy/tests/test_sportec.py,
-// test_tracab.py, test_skillcorner.py at PySport/kloppy), converted to Touchline's pitch frame
-// (doc/concepts.md: x = xc + L/2, y = W/2 - yc for centred y-up data); where
-// a value is counted from the fixture instead, the comment says so.
+// test_tracab.py, test_skillcorner.py, test_pff.py at PySport/kloppy), converted to Touchline's
+// pitch frame (doc/concepts.md: x = xc + L/2, y = W/2 - yc for centred y-up data); where a value is
+// counted from the fixture instead, the comment says so.
 #include "touchline/io/provider_tracking.h"
 
 #include <gtest/gtest.h>
@@ -336,6 +336,109 @@ TEST(SkillCornerTracking, InvalidInput) {
   ExpectError(
       ParseSkillCornerTracking("{\"frame\": 5, \"period\": null}\n", meta, "t.jsonl", "m.json"),
       "t.jsonl: no frame with a period");
+}
+
+TEST(PffTracking, KloppyFixtures) {
+  const auto meta = testing::RequireData("kloppy-testfiles/pff_metadata_10517.json");
+  const auto rosters = testing::RequireData("kloppy-testfiles/pff_rosters_10517.json");
+  const auto raw = testing::RequireData("kloppy-testfiles/pff_10517.jsonl");
+  auto d = ReadPffTracking(raw, meta, rosters);
+  ASSERT_TRUE(d) << d.error().ToString();
+  EXPECT_DOUBLE_EQ(d->pitch_length_m, 105);  // kloppy: x -52.5..52.5, y -34..34.
+  EXPECT_DOUBLE_EQ(d->pitch_width_m, 68);
+  // kloppy (test_correct_deserialization): 200 records in 4 periods; first
+  // and last frame of each period.
+  ASSERT_EQ(d->frames.size(), 200u);
+  const std::pair<long long, long long> bounds[4] = {
+      {4630, 99119}, {100240, 196639}, {197541, 226468}, {230627, 265050}};
+  for (int p = 0; p < 4; ++p) {
+    EXPECT_EQ(d->frames[static_cast<size_t>(50 * p)].frame, bounds[p].first) << p;
+    EXPECT_EQ(d->frames[static_cast<size_t>(50 * p)].period, p + 1) << p;
+    EXPECT_EQ(d->frames[static_cast<size_t>(50 * p + 49)].frame, bounds[p].second) << p;
+  }
+  // The first frame's videoTimeMs (154487.821, from the file; 4630 / 29.97 fps).
+  EXPECT_NEAR(d->frames[0].time_s, 154.487821, 1e-9);
+  // kloppy: home players[0] is 13222 "Nahuel Molina"; away players[0] 4622 "Kingsley Coman".
+  const int molina = FindPlayer(*d, "13222"), coman = FindPlayer(*d, "4622");
+  ASSERT_GE(molina, 0);
+  ASSERT_GE(coman, 0);
+  EXPECT_EQ(d->players[static_cast<size_t>(molina)].name, "Nahuel Molina");
+  EXPECT_EQ(d->players[static_cast<size_t>(molina)].team, TeamSide::kHome);
+  EXPECT_EQ(d->players[static_cast<size_t>(coman)].team, TeamSide::kAway);
+  // kloppy: record 0 has Julian Alvarez (home #9) at (4.987, -1.993), Olivier
+  // Giroud (away #9) at (0.763, -18.099), the ball at (0.42, 1.59) in PFF's
+  // centred metres; kloppy's normalised values (y down) for Alvarez
+  // (0.547495238095238, 0.5293088235294118) and the ball confirm y up.
+  int alvarez = -1, giroud = -1;
+  for (size_t i = 0; i < d->players.size(); ++i) {
+    if (d->players[i].name == "Julian Alvarez") alvarez = static_cast<int>(i);
+    if (d->players[i].name == "Olivier Giroud") giroud = static_cast<int>(i);
+  }
+  ASSERT_GE(alvarez, 0);
+  ASSERT_GE(giroud, 0);
+  const auto* a = InFrame(d->frames[0], alvarez);
+  const auto* g = InFrame(d->frames[0], giroud);
+  ASSERT_NE(a, nullptr);
+  ASSERT_NE(g, nullptr);
+  EXPECT_NEAR(a->x_m, 0.547495238095238 * 105, 1e-9);
+  EXPECT_NEAR(a->y_m, 0.5293088235294118 * 68, 1e-9);
+  EXPECT_NEAR(g->x_m, 0.763 + 52.5, 1e-9);
+  EXPECT_NEAR(g->y_m, 34 + 18.099, 1e-9);
+  ASSERT_TRUE(d->frames[0].ball);
+  EXPECT_NEAR(d->frames[0].ball->x_m, 0.504 * 105, 1e-9);
+  EXPECT_NEAR(d->frames[0].ball->y_m, 0.4766176470588235 * 68, 1e-9);
+  // kloppy: orientation HOME_AWAY (home attacks left to right in period 1) for
+  // 10517 (homeTeamStartLeft), AWAY_HOME for 3812.
+  EXPECT_EQ(d->Direction(TeamSide::kHome, 1), AttackDirection::kLeftToRight);
+  EXPECT_EQ(d->Direction(TeamSide::kHome, 2), AttackDirection::kRightToLeft);
+  ASSERT_EQ(d->periods.size(), 4u);
+  for (const auto& p : d->periods) EXPECT_TRUE(p.from_metadata);
+  // Argentina's starting goalkeeper in the rosters (positionGroupType GK).
+  const int martinez = FindPlayer(*d, "144");  // Emiliano Martinez.
+  ASSERT_GE(martinez, 0);
+  EXPECT_EQ(d->players[static_cast<size_t>(martinez)].role, PlayerRole::kGoalkeeper);
+  EXPECT_EQ(d->players[static_cast<size_t>(martinez)].team, TeamSide::kHome);
+
+  auto r = ReadTrackingForEvents(testing::RequireData("kloppy-testfiles/pff_3812.jsonl"),
+                                 testing::RequireData("kloppy-testfiles/pff_metadata_3812.json"),
+                                 std::nullopt);  // Sniffed; rosters found by name.
+  ASSERT_TRUE(r) << r.error().ToString();
+  EXPECT_EQ(r->frames.size(), 100u);  // SOURCES.md: 100 frames.
+  EXPECT_EQ(r->Direction(TeamSide::kHome, 1), AttackDirection::kRightToLeft);
+  bool ndiaye = false;
+  for (const auto& p : r->players) ndiaye |= p.name == "Moussa N'Diaye";  // kloppy's name check.
+  EXPECT_TRUE(ndiaye);
+}
+
+TEST(PffTracking, InvalidInput) {
+  const auto meta_path = testing::RequireData("kloppy-testfiles/pff_metadata_10517.json");
+  const auto rosters_path = testing::RequireData("kloppy-testfiles/pff_rosters_10517.json");
+  const auto raw_path = testing::RequireData("kloppy-testfiles/pff_10517.jsonl");
+  const std::string meta = Read(meta_path), rosters = Read(rosters_path), raw = Read(raw_path);
+  ExpectError(ReadPffTracking(raw_path.parent_path() / "no-such.jsonl", meta_path, rosters_path),
+              "no-such.jsonl");
+  ExpectError(ReadTrackingForEvents(raw_path, std::nullopt, TrackingFormat::kPff),
+              "needs --metadata");
+  ExpectError(ReadTrackingForEvents(raw_path, rosters_path, TrackingFormat::kPff),
+              "cannot find the rosters file");
+  ExpectError(ParsePffTracking(raw, rosters, rosters, "t.jsonl", "m.json", "r.json"),
+              "m.json: not PFF metadata");
+  ExpectError(ParsePffTracking(raw, meta, meta, "t.jsonl", "m.json", "r.json"),
+              "r.json: entry 0: needs player and team objects");
+  const size_t second = raw.find('\n');
+  ExpectError(
+      ParsePffTracking(raw.substr(0, second + 100), meta, rosters, "t.jsonl", "m.json", "r.json"),
+      "t.jsonl:2: not a JSON object (truncated or malformed line)");
+  // The rosters of another match (3812) do not fit 10517's teams.
+  ExpectError(ParsePffTracking(raw, meta,
+                               Read(testing::RequireData("kloppy-testfiles/pff_rosters_3812.json")),
+                               "t.jsonl", "m.json", "r.json"),
+              "is neither homeTeam 364 nor awayTeam 363 of m.json");
+  ExpectError(ParsePffTracking("{\"frameNum\": 1, \"videoTimeMs\": 0, \"period\": 1, "
+                               "\"homePlayersSmoothed\": [{\"jerseyNum\": \"98\", \"x\": 0, "
+                               "\"y\": 0}]}\n",
+                               meta, rosters, "t.jsonl", "m.json", "r.json"),
+              "t.jsonl:1: homePlayersSmoothed[0]: home jersey 98 is not in the rosters r.json");
 }
 
 }  // namespace
