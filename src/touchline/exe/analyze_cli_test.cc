@@ -291,18 +291,18 @@ void ExpectResumedComplete(const fs::path& out, long long frames, long long resu
 const std::vector<std::string> kRowFiles = {"tracks.csv", "tracks_pass1.csv", "frames.csv",
                                             "mot_results.txt", "soccernet_gsr.json"};
 
-// The real pipeline on real video: the DFL clip's first 30 frames with
+// The real pipeline on real video: the DFL clip's first 20 frames with
 // the shipped detector at 10 Hz (boxes carried by flow in between),
 // calibration from the image, ByteTrack, team colours and the Kalman ball
-// tracker with its detection window; a checkpoint every 5 frames (0.2 s of
-// 25 fps video).
+// tracker with its detection window (the team colours are fitted at frame
+// 18, after the kill); a checkpoint every 3 frames (0.12 s of 25 fps video).
 TEST(AnalyzeCli, SigkilledRunResumedGivesTheRowsOfAnUninterruptedRun) {
   const fs::path dir = testing::TempDir();
   const fs::path clip = testing::RequireData("videos/dfl-bundesliga-08fd33_4/08fd33_4.mp4");
   auto args = [&](const fs::path& out) {
     return std::vector<std::string>{
-        "analyze", clip.string(),        "--out", out.string(), "--max-frames", "30", "--size",
-        "640x352", "--checkpoint-every", "0.2",   "--no-videos"};
+        "analyze", clip.string(),        "--out", out.string(), "--max-frames", "20", "--size",
+        "640x352", "--checkpoint-every", "0.12",  "--no-videos"};
   };
   auto whole = testing::RunTouchline(CommandLine(args(dir / "whole")));
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
@@ -311,7 +311,7 @@ TEST(AnalyzeCli, SigkilledRunResumedGivesTheRowsOfAnUninterruptedRun) {
   ASSERT_TRUE(manifest.is_object());
   const long long at = manifest["frames"];
   EXPECT_GT(at, 0);
-  EXPECT_LT(at, 30);
+  EXPECT_LT(at, 20);
   auto resumed = testing::RunTouchline(CommandLine(args(dir / "resumed"), "--resume"));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("resume: continuing after frame " + std::to_string(at)),
@@ -319,7 +319,7 @@ TEST(AnalyzeCli, SigkilledRunResumedGivesTheRowsOfAnUninterruptedRun) {
       << resumed.err;
   ExpectSameFiles(dir / "whole", dir / "resumed", kRowFiles);
   ExpectSameFiles(dir / "whole", dir / "resumed", {"events.csv"});
-  ExpectResumedComplete(dir / "resumed", 30, at);
+  ExpectResumedComplete(dir / "resumed", 20, at);
   const auto whole_json = ReadJsonFile(dir / "whole" / "summary.json");
   const auto resumed_json = ReadJsonFile(dir / "resumed" / "summary.json");
   ASSERT_TRUE(whole_json && resumed_json);
@@ -336,7 +336,7 @@ TEST(AnalyzeCli, SigtermedRunResumedGivesTheRowsOfAnUninterruptedRun) {
   WriteLongClip(dir);
   auto args = [&](const fs::path& out) {
     auto a = AnalyzeArgs(dir, out);
-    a.insert(a.end(), {"--checkpoint-every", "1", "--max-frames", "1000"});
+    a.insert(a.end(), {"--checkpoint-every", "1", "--max-frames", "600"});
     return a;
   };
   auto whole = testing::RunTouchline(CommandLine(args(dir / "whole")));
@@ -346,10 +346,14 @@ TEST(AnalyzeCli, SigtermedRunResumedGivesTheRowsOfAnUninterruptedRun) {
   const auto json = ReadJsonFile(dir / "out" / "summary.json");
   ASSERT_TRUE(json);
   EXPECT_EQ((*json)["status"], "interrupted");
+  // A run without --resume is refused, and told how to continue.
+  auto again = testing::RunTouchline(CommandLine(args(dir / "out")));
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.err.find("use --resume to continue it"), std::string::npos) << again.err;
   auto resumed = testing::RunTouchline(CommandLine(args(dir / "out"), "--resume"));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   ExpectSameFiles(dir / "whole", dir / "out", kRowFiles);
-  ExpectResumedComplete(dir / "out", 1000, manifest["frames"]);
+  ExpectResumedComplete(dir / "out", 600, manifest["frames"]);
 }
 
 TEST(AnalyzeCli, ResumeRefusesWhatDoesNotMatchAndKeepsTheRun) {
@@ -358,7 +362,7 @@ TEST(AnalyzeCli, ResumeRefusesWhatDoesNotMatchAndKeepsTheRun) {
   const fs::path out = dir / "out";
   const auto base = AnalyzeArgs(dir, out);
   auto args = base;
-  args.insert(args.end(), {"--checkpoint-every", "1", "--max-frames", "1000"});
+  args.insert(args.end(), {"--checkpoint-every", "1", "--max-frames", "600"});
   const Json manifest = SignalledRun(dir, args);
   ASSERT_TRUE(manifest.is_object());
   const fs::path staging = StagingDir(out);
@@ -378,7 +382,7 @@ TEST(AnalyzeCli, ResumeRefusesWhatDoesNotMatchAndKeepsTheRun) {
     EXPECT_TRUE(snapshot() == before) << "the run to resume changed: " << line;
   };
   refused(CommandLine(args, "--resume --detection-hz 5"), "detection_hz: checkpoint 10.0, now 5.0");
-  refused(CommandLine(args, "--resume --max-frames 100"), "max_frames: checkpoint 1000, now 100");
+  refused(CommandLine(args, "--resume --max-frames 100"), "max_frames: checkpoint 600, now 100");
   refused(CommandLine(args, "--resume --overwrite"), "give one");
   // Another input: the detections file with one box moved.
   std::string other = ReadFileToString(dir / "detections.jsonl").value();
@@ -403,6 +407,22 @@ TEST(AnalyzeCli, ResumeRefusesWhatDoesNotMatchAndKeepsTheRun) {
     EXPECT_NE(r.err.find("is damaged"), std::string::npos) << r.err;
     EXPECT_TRUE(fs::exists(dir / "damaged" / ".touchline-staging-1-x" / "checkpoint.bin"));
   }
+  // Row files shorter than the checkpoint says (a disk that lost them):
+  // refused, not continued with a hole.
+  {
+    const fs::path copy = dir / "short" / ".touchline-staging-1-x";
+    fs::create_directories(copy);
+    for (const char* name : {"checkpoint.bin", "frames.csv", "tracks_pass1.csv"}) {
+      fs::copy_file(staging / name, copy / name);
+    }
+    fs::resize_file(copy / "tracks_pass1.csv", 10);
+    auto shorter = args;
+    shorter[3] = (dir / "short").string();
+    auto r = testing::RunTouchline(CommandLine(shorter, "--resume"));
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("tracks_pass1.csv' is 10 bytes"), std::string::npos) << r.err;
+    EXPECT_EQ(fs::file_size(copy / "tracks_pass1.csv"), 10u);
+  }
   // Nothing to resume: an empty folder, and a complete run.
   auto empty = args;
   empty[3] = (dir / "empty").string();
@@ -410,7 +430,7 @@ TEST(AnalyzeCli, ResumeRefusesWhatDoesNotMatchAndKeepsTheRun) {
   // The matching resume continues, and the run is complete.
   auto r = testing::RunTouchline(CommandLine(args, "--resume"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  ExpectResumedComplete(out, 1000, manifest["frames"]);
+  ExpectResumedComplete(out, 600, manifest["frames"]);
   r = testing::RunTouchline(CommandLine(args, "--resume"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("it holds a complete run"), std::string::npos) << r.err;

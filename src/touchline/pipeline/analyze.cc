@@ -681,6 +681,11 @@ Result<AnalyzeSummary> RunAnalyze(AnalyzeOptions o, const StopFlag* stop) {
   o.out_dir = folder.staging_dir().string();
   AnalyzeSummary summary;
   const Status run = RunPasses(o, stop, resume ? &*resume : nullptr, summary);
+  {
+    // A checkpoint half written when an earlier run was killed is not an output.
+    std::error_code ec;
+    std::filesystem::remove(folder.staging_dir() / (std::string(kCheckpointFile) + ".tmp"), ec);
+  }
   if (run) {
     if (summary.outcome.status == RunStatus::kComplete) {
       // Nothing left to resume.

@@ -12,6 +12,9 @@ Result<EventStageSummary> RunEventStage(const std::filesystem::path& dir, double
   options.pitch_length_m = pitch_length_m;
   options.pitch_width_m = pitch_width_m;
   TL_ASSIGN_OR_RETURN(auto tracking, io::ReadTouchlineTracks(dir / "tracks.csv", options));
+  // The tracks.csv beside events.json: `dir` is analyze's staging folder,
+  // gone once the outputs are published (and different in every run).
+  tracking.source = "tracks.csv";
   EventStageSummary summary;
   for (const auto& f : tracking.frames) summary.frames_with_ball += f.ball.has_value();
   if (summary.frames_with_ball == 0) return summary;

@@ -1,6 +1,7 @@
 #include "touchline/pipeline/run_folder.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -9,8 +10,7 @@
 #include <cstring>
 #include <system_error>
 
-#include <fmt/format.h>
-
+#include "touchline/pipeline/checkpoint.h"
 #include "touchline/util/log.h"
 
 namespace touchline {
@@ -103,17 +103,23 @@ Result<RunFolder> RunFolder::OpenImpl(const fs::path& out_dir, bool overwrite, b
     std::string list;
     for (size_t i = 0; i < outputs.size() && i < 4; ++i) list += (i ? ", " : "") + outputs[i];
     if (outputs.size() > 4) list += ", ...";
+    const bool resumable =
+        std::find(outputs.begin(), outputs.end(), kCheckpointFile) != outputs.end();
     return FailedPrecondition(fmt::format(
-        "'{}' holds the outputs of another run ({}); use --overwrite to replace them, or choose "
+        "'{}' holds the outputs of another run ({}); {}use --overwrite to replace them, or choose "
         "another --out",
-        out_dir.string(), list));
+        out_dir.string(), list,
+        resumable ? "it ended with a checkpoint: use --resume to continue it, " : ""));
   }
   // We hold the lock, so no staging folder found here belongs to a live run.
   for (const auto& name : stale) {
     LogWarning(
-        "'{}' was left by an analyze run that did not finish; kept (delete it when its "
+        "'{}' was left by an analyze run that did not finish; kept ({}delete it when its "
         "files are not needed)",
-        (out_dir / name).string());
+        (out_dir / name).string(),
+        fs::exists(out_dir / name / kCheckpointFile, ec)
+            ? "it holds a checkpoint: continue it with analyze --resume, or "
+            : "");
   }
   TL_RETURN_IF_ERROR(folder.CreateStaging());
   return folder;
