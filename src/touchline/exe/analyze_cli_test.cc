@@ -318,7 +318,7 @@ TEST(AnalyzeCli, SigkilledRunResumedGivesTheRowsOfAnUninterruptedRun) {
             std::string::npos)
       << resumed.err;
   ExpectSameFiles(dir / "whole", dir / "resumed", kRowFiles);
-  ExpectSameFiles(dir / "whole", dir / "resumed", {"events.csv"});
+  ExpectSameFiles(dir / "whole", dir / "resumed", {"events.csv", "events.json"});
   ExpectResumedComplete(dir / "resumed", 20, at);
   const auto whole_json = ReadJsonFile(dir / "whole" / "summary.json");
   const auto resumed_json = ReadJsonFile(dir / "resumed" / "summary.json");
