@@ -78,6 +78,26 @@ int SportecPeriod(std::string_view section) {
   return 0;
 }
 
+std::optional<double> JsonNumber(const nlohmann::json& obj, const char* key) {
+  auto it = obj.find(key);
+  if (it == obj.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+// A string, or an integer written as one (ids are either, by provider).
+std::string JsonText(const nlohmann::json& obj, const char* key) {
+  auto it = obj.find(key);
+  if (it == obj.end()) return "";
+  if (it->is_string()) return it->get<std::string>();
+  if (it->is_number_integer()) return std::to_string(it->get<long long>());
+  return "";
+}
+
+bool HasPeriod(const TrackingData& data, int period) {
+  return std::any_of(data.frames.begin(), data.frames.end(),
+                     [&](const TrackingFrame& f) { return f.period == period; });
+}
+
 }  // namespace
 
 Result<TrackingData> ParseSportecTracking(std::string_view positions_xml,
@@ -364,15 +384,10 @@ Result<TrackingData> ParseSkillCornerTracking(std::string_view tracking_jsonl,
   json meta = json::parse(metadata_json, nullptr, false);
   if (meta.is_discarded() || !meta.is_object())
     return ParseError(msrc + ": not a JSON object (SkillCorner meta data)");
-  auto number = [&](const json& obj, const char* key) -> std::optional<double> {
-    auto it = obj.find(key);
-    if (it == obj.end() || !it->is_number()) return std::nullopt;
-    return it->get<double>();
-  };
   TrackingData data;
   data.source = tsrc;
-  auto length = number(meta, "pitch_length");
-  auto width = number(meta, "pitch_width");
+  auto length = JsonNumber(meta, "pitch_length");
+  auto width = JsonNumber(meta, "pitch_width");
   if (!length || !width)
     return ParseError(msrc +
                       ": no numeric pitch_length and pitch_width (not SkillCorner meta data)");
@@ -391,8 +406,8 @@ Result<TrackingData> ParseSkillCornerTracking(std::string_view tracking_jsonl,
   if (!meta.contains("players") || !meta["players"].is_array())
     return ParseError(msrc + ": no players array");
   for (const auto& p : meta["players"]) {
-    auto id = number(p, "id");
-    auto team = number(p, "team_id");
+    auto id = JsonNumber(p, "id");
+    auto team = JsonNumber(p, "team_id");
     if (!id || !team)
       return ParseError(fmt::format("{}: player {}: needs numeric id and team_id", msrc,
                                     player_index.size() + 1));
@@ -434,10 +449,10 @@ Result<TrackingData> ParseSkillCornerTracking(std::string_view tracking_jsonl,
     json f = json::parse(line, nullptr, false);
     if (f.is_discarded() || !f.is_object())
       return ParseError(where + ": not a JSON object (truncated or malformed line)");
-    auto frame = number(f, "frame");
+    auto frame = JsonNumber(f, "frame");
     if (!frame) return ParseError(where + ": no numeric \"frame\"");
     if (!f.contains("period") || f["period"].is_null()) continue;  // Not in a period.
-    auto period = number(f, "period");
+    auto period = JsonNumber(f, "period");
     if (!period || *period < 1 || *period > 4)
       return ParseError(where + ": \"period\" must be 1 to 4 or null");
     TrackingFrame out;
@@ -445,7 +460,7 @@ Result<TrackingData> ParseSkillCornerTracking(std::string_view tracking_jsonl,
     out.period = static_cast<int>(*period);
     out.time_s = static_cast<double>(out.frame) / kSkillCornerFrameRate;
     if (f.contains("ball_data") && f["ball_data"].is_object()) {
-      auto bx = number(f["ball_data"], "x"), by = number(f["ball_data"], "y");
+      auto bx = JsonNumber(f["ball_data"], "x"), by = JsonNumber(f["ball_data"], "y");
       if (bx && by) out.ball = events::BallState{*bx + half_l, half_w - *by, std::nullopt};
     }
     if (f.contains("player_data")) {
@@ -453,8 +468,8 @@ Result<TrackingData> ParseSkillCornerTracking(std::string_view tracking_jsonl,
       int k = 0;
       for (const auto& p : f["player_data"]) {
         ++k;
-        auto id = number(p, "player_id");
-        auto x = number(p, "x"), y = number(p, "y");
+        auto id = JsonNumber(p, "player_id");
+        auto x = JsonNumber(p, "x"), y = JsonNumber(p, "y");
         if (!id || !x || !y)
           return ParseError(
               fmt::format("{}: player_data[{}]: needs numeric player_id, x and y", where, k - 1));
@@ -470,9 +485,7 @@ Result<TrackingData> ParseSkillCornerTracking(std::string_view tracking_jsonl,
   if (data.frames.empty()) return ParseError(tsrc + ": no frame with a period");
   for (size_t i = 0; i < sides.size(); ++i) {
     const int period = static_cast<int>(i) + 1;
-    const bool present = std::any_of(data.frames.begin(), data.frames.end(),
-                                     [&](const TrackingFrame& f) { return f.period == period; });
-    if (present && sides[i]) data.periods.push_back({period, *sides[i], true});
+    if (HasPeriod(data, period) && sides[i]) data.periods.push_back({period, *sides[i], true});
   }
   TL_RETURN_IF_ERROR(Finish(data, false));
   return data;
@@ -492,18 +505,6 @@ Result<TrackingData> ParsePffTracking(std::string_view tracking_jsonl,
                                       std::string_view rosters_source) {
   using nlohmann::json;
   const std::string tsrc(tracking_source), msrc(metadata_source), rsrc(rosters_source);
-  auto text = [](const json& obj, const char* key) -> std::string {
-    auto it = obj.find(key);
-    if (it == obj.end()) return "";
-    if (it->is_string()) return it->get<std::string>();
-    if (it->is_number_integer()) return std::to_string(it->get<long long>());
-    return "";
-  };
-  auto number = [](const json& obj, const char* key) -> std::optional<double> {
-    auto it = obj.find(key);
-    if (it == obj.end() || !it->is_number()) return std::nullopt;
-    return it->get<double>();
-  };
   json meta = json::parse(metadata_json, nullptr, false);
   if (meta.is_array() && meta.size() == 1) meta = meta[0];
   if (meta.is_discarded() || !meta.is_object() || !meta.contains("homeTeam"))
@@ -512,17 +513,18 @@ Result<TrackingData> ParsePffTracking(std::string_view tracking_jsonl,
                       "homeTeam)");
   TrackingData data;
   data.source = tsrc;
-  const std::string home_id = meta["homeTeam"].is_object() ? text(meta["homeTeam"], "id") : "";
-  const std::string away_id =
-      meta.contains("awayTeam") && meta["awayTeam"].is_object() ? text(meta["awayTeam"], "id") : "";
+  const std::string home_id = meta["homeTeam"].is_object() ? JsonText(meta["homeTeam"], "id") : "";
+  const std::string away_id = meta.contains("awayTeam") && meta["awayTeam"].is_object()
+                                  ? JsonText(meta["awayTeam"], "id")
+                                  : "";
   if (home_id.empty() || away_id.empty())
     return ParseError(msrc + ": homeTeam.id and awayTeam.id are required");
   std::optional<double> length, width;
   if (meta.contains("stadium") && meta["stadium"].is_object() &&
       meta["stadium"].contains("pitches") && meta["stadium"]["pitches"].is_array() &&
       !meta["stadium"]["pitches"].empty()) {
-    length = number(meta["stadium"]["pitches"][0], "length");
-    width = number(meta["stadium"]["pitches"][0], "width");
+    length = JsonNumber(meta["stadium"]["pitches"][0], "length");
+    width = JsonNumber(meta["stadium"]["pitches"][0], "width");
   }
   if (!length || !width) return ParseError(msrc + ": no stadium.pitches[0].length and width");
   data.pitch_length_m = *length;
@@ -538,19 +540,19 @@ Result<TrackingData> ParsePffTracking(std::string_view tracking_jsonl,
     if (!r.is_object() || !r.contains("player") || !r["player"].is_object() ||
         !r.contains("team") || !r["team"].is_object())
       return ParseError(fmt::format("{}: entry {}: needs player and team objects", rsrc, i));
-    const std::string team = text(r["team"], "id");
+    const std::string team = JsonText(r["team"], "id");
     if (team != home_id && team != away_id)
       return ParseError(
           fmt::format("{}: entry {}: team {} is neither homeTeam {} nor awayTeam {} "
                       "of {}",
                       rsrc, i, team, home_id, away_id, msrc));
     PlayerInfo info;
-    info.id = text(r["player"], "id");
-    info.name = text(r["player"], "nickname");
+    info.id = JsonText(r["player"], "id");
+    info.name = JsonText(r["player"], "nickname");
     if (info.name.empty()) info.name = info.id;
     info.team = team == home_id ? TeamSide::kHome : TeamSide::kAway;
-    if (text(r, "positionGroupType") == "GK") info.role = PlayerRole::kGoalkeeper;
-    const std::string jersey = text(r, "shirtNumber");
+    if (JsonText(r, "positionGroupType") == "GK") info.role = PlayerRole::kGoalkeeper;
+    const std::string jersey = JsonText(r, "shirtNumber");
     if (info.id.empty() || jersey.empty())
       return ParseError(fmt::format("{}: entry {}: needs player.id and shirtNumber", rsrc, i));
     if (!by_jersey.emplace(std::pair{info.team, jersey}, static_cast<int>(data.players.size()))
@@ -569,11 +571,11 @@ Result<TrackingData> ParsePffTracking(std::string_view tracking_jsonl,
     json f = json::parse(line, nullptr, false);
     if (f.is_discarded() || !f.is_object())
       return ParseError(where + ": not a JSON object (truncated or malformed line)");
-    auto frame = number(f, "frameNum");
-    auto video_ms = number(f, "videoTimeMs");
+    auto frame = JsonNumber(f, "frameNum");
+    auto video_ms = JsonNumber(f, "videoTimeMs");
     if (!frame || !video_ms) return ParseError(where + ": needs numeric frameNum and videoTimeMs");
     if (!f.contains("period") || f["period"].is_null()) continue;
-    auto period = number(f, "period");
+    auto period = JsonNumber(f, "period");
     if (!period || *period < 1 || *period > 4)
       return ParseError(where + ": \"period\" must be 1 to 4 or null");
     TrackingFrame out;
@@ -586,9 +588,9 @@ Result<TrackingData> ParsePffTracking(std::string_view tracking_jsonl,
       if (!f[key].is_array()) return ParseError(fmt::format("{}: {} is not an array", where, key));
       for (size_t k = 0; k < f[key].size(); ++k) {
         const json& p = f[key][k];
-        const std::string jersey = p.is_object() ? text(p, "jerseyNum") : "";
-        auto x = p.is_object() ? number(p, "x") : std::nullopt;
-        auto y = p.is_object() ? number(p, "y") : std::nullopt;
+        const std::string jersey = p.is_object() ? JsonText(p, "jerseyNum") : "";
+        auto x = p.is_object() ? JsonNumber(p, "x") : std::nullopt;
+        auto y = p.is_object() ? JsonNumber(p, "y") : std::nullopt;
         if (jersey.empty() || !x || !y)
           return ParseError(
               fmt::format("{}: {}[{}]: needs jerseyNum and numeric x, y", where, key, k));
@@ -600,7 +602,7 @@ Result<TrackingData> ParsePffTracking(std::string_view tracking_jsonl,
       }
     }
     if (f.contains("ballsSmoothed") && f["ballsSmoothed"].is_object()) {
-      auto bx = number(f["ballsSmoothed"], "x"), by = number(f["ballsSmoothed"], "y");
+      auto bx = JsonNumber(f["ballsSmoothed"], "x"), by = JsonNumber(f["ballsSmoothed"], "y");
       if (bx && by) out.ball = events::BallState{*bx + half_l, half_w - *by, std::nullopt};
     }
     data.frames.push_back(std::move(out));
@@ -621,9 +623,7 @@ Result<TrackingData> ParsePffTracking(std::string_view tracking_jsonl,
     stated[first + 1] = flip(d);
   }
   for (const auto& [period, d] : stated) {
-    const bool present = std::any_of(data.frames.begin(), data.frames.end(),
-                                     [&](const TrackingFrame& f) { return f.period == period; });
-    if (present) data.periods.push_back({period, d, true});
+    if (HasPeriod(data, period)) data.periods.push_back({period, d, true});
   }
   TL_RETURN_IF_ERROR(Finish(data, false));
   return data;
