@@ -185,7 +185,8 @@ TEST(TouchlineTracks, NominalAndInvalid) {
 }
 
 TEST(TouchlineTracks, ImagePositionsForTheRules) {
-  // Columns: frame,time_ms,track_id,role,team,bbox x,y,w,h,foot x,y,x_m,y_m,speed,visible,interpolated,confidence.
+  // Columns as in tracks.csv: frame, time, track id, role, team, box x y w h,
+  // foot x y, x_m, y_m, speed, visible, interpolated, confidence.
   const std::string header = FormatTrackingCsvHeader() + "\n";
   const std::string rows =
       "0,0,1,player,A,100,50,12,36,106,86,40,34,,1,0,0.9\n"
