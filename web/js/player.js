@@ -106,7 +106,18 @@ export class Player {
     }
     video.addEventListener('play', () => { this.targetFrame = null; });
     // Fallbacks (and paused seeks on browsers without frame callbacks).
-    video.addEventListener('seeked', () => { if (!this.hasFrameCallback) this.setMediaTime(video.currentTime * 1000); });
+    video.addEventListener('seeked', () => {
+      if (!this.hasFrameCallback) { this.setMediaTime(video.currentTime * 1000); return; }
+      // A paused seek whose frame callback has not come two frames after the
+      // seek completed (the callback belongs to the compositor, which may
+      // skip it) still shows its frame: the seek's own position says which.
+      // A later callback reports the presented frame's exact time.
+      const target = this.targetFrame;
+      if (target === null) return;
+      requestAnimationFrame(() => requestAnimationFrame(() => {
+        if (this.targetFrame === target && video.paused && !video.seeking) this.setMediaTime(video.currentTime * 1000);
+      }));
+    });
     video.addEventListener('timeupdate', () => { if (!this.hasFrameCallback) this.setMediaTime(video.currentTime * 1000); });
   }
 

@@ -188,8 +188,21 @@ export async function waitForVideo(page) {
 // Seeks to frame n with the player and waits until that frame is on screen.
 export async function seekToFrame(page, n) {
   await page.evaluate((frame) => window.touchline.player.seekToFrame(frame), n);
-  await page.waitForFunction((frame) => window.touchline.player.frame === frame &&
-    document.getElementById('frame-number').textContent === String(frame), n, { timeout: 10000 });
+  try {
+    await page.waitForFunction((frame) => window.touchline.player.frame === frame &&
+      document.getElementById('frame-number').textContent === String(frame), n, { timeout: 10000 });
+  } catch (e) {
+    // Say where the player and the video element were, for a failure that
+    // does not reproduce.
+    const state = await page.evaluate(() => {
+      const p = window.touchline.player;
+      const v = p.video;
+      return { frame: p.frame, targetFrame: p.targetFrame, mediaTimeMs: p.mediaTimeMs, shown: document.getElementById('frame-number').textContent,
+        currentTime: v.currentTime, seeking: v.seeking, paused: v.paused, readyState: v.readyState, networkState: v.networkState,
+        src: v.currentSrc, clock: [p.clock.source, p.clock.fps] };
+    }).catch((err) => String(err));
+    throw new Error(`seekToFrame(${n}): ${e.message}; player state ${JSON.stringify(state)}`);
+  }
 }
 
 // RGB of screen pixels (page coordinates) in one screenshot, decoded by the
