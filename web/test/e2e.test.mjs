@@ -400,7 +400,9 @@ describe('review', () => {
         window.clipLog = [];
         const q = window.touchline.query;
         const orig = q.playFrom.bind(q);
-        q.playFrom = (i, single) => { window.clipLog.push([i, performance.now()]); orig(i, single); };
+        // The player's time when the list moves on: the frame that ended the
+        // clip before (setMediaTime sets it, then ends the clip).
+        q.playFrom = (i, single) => { window.clipLog.push([i, performance.now(), window.touchline.player.mediaTimeMs]); orig(i, single); };
         window.touchline.player.onFrame((ms) => {
           const i = q.playing;
           if (i >= 0) (window.framesSeen ||= []).push([i, ms]);
@@ -411,6 +413,7 @@ describe('review', () => {
       await page.waitForFunction(() => document.getElementById('query-status').textContent.startsWith('playing clip 3'), null, { timeout: 15000 });
       await page.click('#query-stop');
       const seen = await page.evaluate(() => window.framesSeen);
+      const log = await page.evaluate(() => window.clipLog);
       for (const i of [0, 1]) {
         const times = seen.filter(([k]) => k === i).map(([, ms]) => ms);
         assert.ok(times.length > 3, `clip ${i + 1} played (${times.length} frames)`);
@@ -422,7 +425,12 @@ describe('review', () => {
         // At 4x a frame callback advances ~70 ms of video; a busy machine can
         // deliver the first callback after the seek later still, so allow 1.5 s.
         assert.ok(Math.min(...inside) < start + 1500, `clip ${i + 1} starts near ${start}: ${Math.min(...inside)}`);
-        assert.ok(Math.max(...inside) > end - 500, `clip ${i + 1} runs to ${end}: ${Math.max(...inside)}`);
+        // It ends on the first frame shown at or after its end (frame
+        // callbacks at 4x on a loaded machine may be far apart, so how close
+        // the last frame before it came is not checked).
+        const next = log.find(([k]) => k === i + 1);
+        assert.ok(next, `clip ${i + 2} started`);
+        assert.ok(next[2] >= end - 1 && next[2] < end + 1500, `clip ${i + 1} ends at ${end}: the list moved on at ${next[2]}`);
       }
     } finally {
       await context.close();
