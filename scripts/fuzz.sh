@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer targets of fuzz/ (doc/testing.md "Fuzzing").
-# usage: scripts/fuzz.sh [--seconds N] [--keep-corpus] [--binary PATH] [--seeds DIR]
+# usage: scripts/fuzz.sh [--seconds N | --runs N] [--keep-corpus] [--binary PATH] [--seeds DIR]
 #                        [--work DIR] [TARGET...]
-# Default: every target for 3 s from a fresh corpus with a fixed seed (what
-# ctest's fuzz tests run). Nightly: --seconds 600 --keep-corpus keeps the
+# Default: every target for 3 s from a fresh corpus with a fixed seed.
+# --runs N instead tries exactly N inputs per target (fixed seed): the same
+# inputs on any machine at any load, which is what ctest's fuzz tests run. Nightly: --seconds 600 --keep-corpus keeps the
 # corpus each target grew in WORK/NAME/corpus for the next night.
 # A crash, leak, sanitizer report or timeout fails the run; the input is left
 # in WORK/NAME/ (crash-*, leak-*, timeout-*): minimise it with
@@ -16,16 +17,18 @@ binary="$build/fuzz/touchline_fuzz"
 seeds="$build/fuzz/seeds"
 work="$build/fuzz"
 seconds=3
+runs=0
 keep=0
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
+    --runs) runs="$2"; shift 2 ;;
     --keep-corpus) keep=1; shift ;;
     --binary) binary="$2"; shift 2 ;;
     --seeds) seeds="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
-    -h|--help) sed -n 2,12p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,13p "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -50,10 +53,11 @@ for name in "${targets[@]}"; do
   for c in "$root/fuzz/regressions/$name" "$root/fuzz/seeds/$name" "$seeds/$name"; do
     if [ -d "$c" ]; then corpora+=("$c"); fi
   done
-  echo "fuzz.sh: $name for ${seconds} s (${corpora[*]})"
+  if [ "$runs" -gt 0 ]; then budget=(-runs="$runs"); what="$runs inputs"; else budget=(-max_total_time="$seconds"); what="${seconds} s"; fi
+  echo "fuzz.sh: $name for $what (${corpora[*]})"
   # -timeout: an input that takes 10 s is a hang; -rss_limit_mb: one that
   # needs 2.5 GB is a memory blow-up. Both count as failures.
-  if ! "$binary" --target="$name" -seed=1 -max_total_time="$seconds" -timeout=10 \
+  if ! "$binary" --target="$name" -seed=1 "${budget[@]}" -timeout=10 \
        -rss_limit_mb=2560 -print_final_stats=1 -artifact_prefix="$dir/" "${corpora[@]}"; then
     echo "fuzz.sh: $name FAILED; the input is in $dir/" >&2
     status=1

@@ -78,6 +78,17 @@ Result<std::vector<MotRow>> ParseMot(std::string_view text, std::string_view sou
       return ParseError(fmt::format("{}: field 1 (frame): '{}' must be an integer >= 1 (MOTChallenge frames are 1-based)",
                                     where, std::string(Trim(fields[0]))));
     }
+    // Frame numbers and ids must fit the integer types they are stored in
+    // (a frame of 5.6e98 is no frame; converting it would be undefined).
+    constexpr double kMaxInteger = 9.0e15;  // Below 2^53: exact in a double.
+    if (values[0] > kMaxInteger) {
+      return ParseError(fmt::format("{}: field 1 (frame): '{}' is too large", where,
+                                    std::string(Trim(fields[0]))));
+    }
+    if (std::abs(values[1]) > kMaxInteger) {
+      return ParseError(fmt::format("{}: field 2 (id): '{}' is too large", where,
+                                    std::string(Trim(fields[1]))));
+    }
     if (values[1] != std::floor(values[1])) {
       return ParseError(fmt::format("{}: field 2 (id): '{}' must be an integer", where,
                                     std::string(Trim(fields[1]))));

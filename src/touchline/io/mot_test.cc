@@ -117,6 +117,10 @@ TEST(MotFile, InvalidInputNamesFileLineAndField) {
   ExpectParseError("1,1,10,10,-5,5,1\n", "field 5 (bb_width): negative");
   ExpectParseError("1,1,10,10,5,nan,1\n", "field 6 (bb_height)");
   ExpectParseError("1,1,10,10,5,inf,1\n", "not a finite number");
+  // Found by the mot fuzz target (fuzz/regressions/mot/): a frame or id too
+  // large for its integer type is an error, not an undefined conversion.
+  ExpectParseError("5555555555555555555555555555555555,1,10,10,5,5,1\n", "field 1 (frame): '5555555555555555555555555555555555' is too large");
+  ExpectParseError("1,-1e30,10,10,5,5,1\n", "field 2 (id): '-1e30' is too large");
   auto missing = ReadMotFile(testing::TempDir() / "nope.txt");
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message.find("nope.txt"), std::string::npos);
