@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 
+#include "touchline/io/tracking_outputs.h"
 #include "touchline/pipeline/ball_stage.h"
 #include "touchline/pipeline/calibrate_stage.h"
 #include "touchline/pipeline/carry_stage.h"
@@ -15,7 +16,7 @@
 #include "touchline/pipeline/event_stage.h"
 #include "touchline/pipeline/frame_policy.h"
 #include "touchline/pipeline/online_pass.h"
-#include "touchline/pipeline/outputs.h"
+#include "touchline/pipeline/player_stats.h"
 #include "touchline/pipeline/pose_stage.h"
 #include "touchline/pipeline/post_process.h"
 #include "touchline/pipeline/render_stage.h"
@@ -425,6 +426,7 @@ Status RunOnline(const AnalyzeOptions& o, const StopFlag* stop, const ResumePoin
   summary.calibrated_frames = calibrate.calibrated_frames();
   summary.auto_calibration_tries = calibrate.line_tries();
   summary.auto_calibrations = calibrate.line_calibrations();
+  summary.model_calibrations = calibrate.model_calibrations();
   summary.detector_runs = detect->runs();
   summary.dropped_frames = report.dropped_frames;
   summary.carried_boxes = carry.carried_boxes();
@@ -485,6 +487,21 @@ Status RenderPostMatch(const AnalyzeOptions& o, const PitchModel& pitch, const O
   return OkStatus();
 }
 
+// Where the run's calibrations came from: "given" (--calibration), "none"
+// (no automatic calibration), else the methods whose calibrations from the
+// image were accepted ("landmark model", "pitch lines", both joined by " + ",
+// or "not found" when none was).
+std::string CalibrationSource(const AnalyzeOptions& o, const AnalyzeSummary& summary) {
+  if (!o.calibration.empty()) return "given";
+  if (!o.auto_calibration) return "none";
+  const int model = summary.model_calibrations;
+  const int lines = summary.auto_calibrations - model;
+  if (model > 0 && lines > 0) return "landmark model + pitch lines";
+  if (model > 0) return "landmark model";
+  if (lines > 0) return "pitch lines";
+  return "not found";
+}
+
 OrderedJson SummaryJson(const AnalyzeOptions& o, const AnalyzeSummary& summary,
                         const std::optional<TeamModel>& team_model,
                         const std::map<track_id_t, PlayerStats>& players,
@@ -508,10 +525,12 @@ OrderedJson SummaryJson(const AnalyzeOptions& o, const AnalyzeSummary& summary,
   j["dropped_frames"] = summary.dropped_frames;
   j["calibrated_frames"] = summary.calibrated_frames;
   j["cuts"] = summary.cuts;
-  j["calibration_source"] =
-      o.calibration.empty() ? (o.auto_calibration ? "pitch lines" : "none") : "given";
-  j["auto_calibration"] = {{"tries", summary.auto_calibration_tries},
-                           {"accepted", summary.auto_calibrations}};
+  j["calibration_source"] = CalibrationSource(o, summary);
+  j["auto_calibration"] = {
+      {"tries", summary.auto_calibration_tries},
+      {"accepted", summary.auto_calibrations},
+      {"by_landmark_model", summary.model_calibrations},
+      {"by_pitch_lines", summary.auto_calibrations - summary.model_calibrations}};
   j["rows"] = summary.rows;
   j["checkpoints"] = {{"every_s", o.checkpoint_every_s},
                       {"written", summary.checkpoints_written},

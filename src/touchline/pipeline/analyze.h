@@ -23,29 +23,31 @@ namespace touchline {
 
 struct AnalyzeSummary {
   long long frames = 0;
-  double duration_s = 0;        // Video time covered (last PTS - first PTS + one frame).
-  double wall_s = 0;            // Processing time.
-  double fps_processed = 0;     // frames / wall_s.
+  double duration_s = 0;     // Video time covered (last PTS - first PTS + one frame).
+  double wall_s = 0;         // Processing time.
+  double fps_processed = 0;  // frames / wall_s.
   long long calibrated_frames = 0;
   int cuts = 0;
-  int auto_calibration_tries = 0;  // Calls to CalibrateFromLines.
+  int auto_calibration_tries = 0;  // Calibrations from the image tried.
   int auto_calibrations = 0;       // Of which accepted and anchored.
-  long long rows = 0;           // Rows in tracks.csv.
-  double realtime_factor = 0;   // duration_s / wall_s: video seconds per wall second.
-  long long detector_runs = 0;  // Frames the detector (or detections file) ran on; the rest carried by flow.
-  long long carried_boxes = 0;  // People boxes carried by optical flow between detections.
-  long long dropped_frames = 0; // Live source: frames dropped because the pipeline was behind.
+  int model_calibrations = 0;      // Of those, found by the landmark model (the rest: lines).
+  long long rows = 0;              // Rows in tracks.csv.
+  double realtime_factor = 0;      // duration_s / wall_s: video seconds per wall second.
+  long long detector_runs =
+      0;  // Frames the detector (or detections file) ran on; the rest carried by flow.
+  long long carried_boxes = 0;   // People boxes carried by optical flow between detections.
+  long long dropped_frames = 0;  // Live source: frames dropped because the pipeline was behind.
   std::map<std::string, double> stage_ms;  // Total milliseconds per stage.
   std::optional<double> latency_p50_ms;    // Real-time mode: per-frame latency.
   std::optional<double> latency_p99_ms;
   // Complete, or interrupted (by `stop`) with the reason and frame; a failed
   // run returns its error instead (its summary.json says "failed").
   RunOutcome outcome;
-  DecodeReport decode;          // Timestamp repairs, decode errors, truncation of the input.
-  long long checkpoints_written = 0;            // By this run and the runs it continues.
-  double checkpoint_ms = 0;                     // Writing them, in this process.
+  DecodeReport decode;                // Timestamp repairs, decode errors, truncation of the input.
+  long long checkpoints_written = 0;  // By this run and the runs it continues.
+  double checkpoint_ms = 0;           // Writing them, in this process.
   std::optional<long long> resumed_from_frame;  // --resume: frames of the checkpoint.
-  OrderedJson json;             // The whole summary.json.
+  OrderedJson json;                             // The whole summary.json.
 };
 
 // Runs the pipeline into options.out_dir through a staging folder

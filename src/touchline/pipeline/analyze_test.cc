@@ -248,18 +248,22 @@ TEST(RunAnalyze, StridedDetectionMeetsTheTruth) {
   CheckAgainstTruth(dir / "postmatch", AnalyzeMode::kPostMatch, kFrames * 11 / 2);
 }
 
-// No calibration given: the pipeline finds it from the pitch lines of the
-// first frame and must then meet the same truth (positions within 0.5 m,
-// every frame calibrated).
-TEST(RunAnalyze, NominalSyntheticClipCalibratedFromPitchLines) {
+// No calibration given: the pipeline finds it from the image of the first
+// frame and must then meet the same truth (positions within 0.5 m, every
+// frame calibrated). The committed landmark model calibrates this rendered
+// pitch (the line search is the fallback), and summary.json says which
+// method did (it used to say "pitch lines" whatever calibrated).
+TEST(RunAnalyze, NominalSyntheticClipCalibratedFromTheImage) {
   const auto dir = testing::TempDir();
   WriteClip(dir);
   AnalyzeOptions o = Options(dir, AnalyzeMode::kPostMatch);
   o.calibration.clear();
   const auto summary = RunAnalyze(o);
   ASSERT_TRUE(summary) << summary.error().ToString();
-  EXPECT_EQ(summary->json["calibration_source"], "pitch lines");
+  EXPECT_EQ(summary->json["calibration_source"], "landmark model");
   EXPECT_EQ(summary->json["auto_calibration"]["accepted"], 1);
+  EXPECT_EQ(summary->json["auto_calibration"]["by_landmark_model"], 1);
+  EXPECT_EQ(summary->json["auto_calibration"]["by_pitch_lines"], 0);
   CheckAgainstTruth(dir / "postmatch", AnalyzeMode::kPostMatch);
   // Switched off, nothing is calibrated and no row has a pitch position.
   o.auto_calibration = false;

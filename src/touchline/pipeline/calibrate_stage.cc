@@ -74,7 +74,7 @@ struct CalibrateStage::Background {
   bool abandoned = false;  // A cut, or calibrated otherwise: the result is dropped.
   std::thread thread;
   std::atomic<bool> done{false};
-  std::optional<Result<Homography>> result;  // Written by the thread before `done`.
+  std::optional<Result<ImageCalibration>> result;  // Written by the thread before `done`.
 };
 
 CalibrateStage::CalibrateStage(PitchModel pitch, std::optional<Homography> given,
@@ -98,9 +98,9 @@ constexpr int kBackgroundNice = 10;
 // The pitch-landmark model first (any camera), the line search when the
 // model's result is refused (calib/image_calibration.h). Thread-safe: it
 // reads only its arguments.
-Result<Homography> CalibrateImage(const cv::Mat& image, long long frame, const PitchModel& pitch,
-                                  const std::vector<Box>& people,
-                                  const LineCalibrationOptions& lines) {
+Result<ImageCalibration> CalibrateImage(const cv::Mat& image, long long frame,
+                                        const PitchModel& pitch, const std::vector<Box>& people,
+                                        const LineCalibrationOptions& lines) {
   ImageCalibrationOptions options;
   options.lines = lines;
   TL_ASSIGN_OR_RETURN(ImageCalibration found, CalibrateFromImage(image, pitch, people, options));
@@ -109,19 +109,19 @@ Result<Homography> CalibrateImage(const cv::Mat& image, long long frame, const P
       "{:.2f})",
       frame, found.source == ImageCalibrationMethod::kLines ? "pitch lines" : "landmark model",
       found.landmarks, found.landmark_inliers, found.precision, found.quality);
-  return found.homography;
+  return found;
 }
 
 }  // namespace
 
-Result<Homography> CalibrateStage::CalibrateFromPitchLines(const FrameWork& work,
-                                                           const std::vector<Box>& people) {
+Result<ImageCalibration> CalibrateStage::CalibrateFromPitchLines(const FrameWork& work,
+                                                                 const std::vector<Box>& people) {
   return CalibrateImage(work.frame.image, work.frame.index, pitch_, people,
                         options_.line_calibration);
 }
 
 Status CalibrateStage::HandOver(FrameWork& work, const std::vector<Box>& people,
-                                Result<Homography> found) {
+                                Result<ImageCalibration> found) {
   work.calibration_step = CalibrationStep::kFromLines;
   if (!found) {
     LogDebug("frame {}: {}", work.frame.index, found.error().message);
@@ -130,14 +130,15 @@ Status CalibrateStage::HandOver(FrameWork& work, const std::vector<Box>& people,
   // The homography of the start frame, carried along the camera's motion
   // since (when the flow kept it) to this frame; the anchor's line
   // re-anchoring takes out what the flow missed.
-  Homography now = *found;
+  Homography now = found->homography;
   if (!background_->scout_lost) {
-    if (auto moved = Homography::FromImageFromPitch(background_->motion * found->image_from_pitch))
+    if (auto moved = Homography::FromImageFromPitch(background_->motion *
+                                                    found->homography.image_from_pitch))
       now = *moved;
   }
   TL_ASSIGN_OR_RETURN(work.calibration, tracker_.Anchor(work.frame.image, now, people));
   if (work.calibration.valid) {
-    ++line_calibrations_;
+    CountAccepted(found->source);
   } else {
     tracker_.Reset();
   }
@@ -176,7 +177,7 @@ Status CalibrateStage::TryLinesInBackground(FrameWork& work, const std::vector<B
       return OkStatus();
     }
     b.thread.join();  // Done, or (deterministic hand-over) wait for it.
-    Result<Homography> found = std::move(*b.result);
+    Result<ImageCalibration> found = std::move(*b.result);
     TL_RETURN_IF_ERROR(HandOver(work, people, std::move(found)));
     background_.reset();
     return OkStatus();
@@ -244,9 +245,10 @@ Status CalibrateStage::TryLines(FrameWork& work, const std::vector<Box>& people)
     LogDebug("frame {}: {}", work.frame.index, found.error().message);
     return OkStatus();
   }
-  TL_ASSIGN_OR_RETURN(work.calibration, tracker_.Anchor(work.frame.image, *found, people));
+  TL_ASSIGN_OR_RETURN(work.calibration,
+                      tracker_.Anchor(work.frame.image, found->homography, people));
   if (work.calibration.valid) {
-    ++line_calibrations_;
+    CountAccepted(found->source);
   } else {
     tracker_.Reset();
   }
@@ -298,11 +300,17 @@ Status CalibrateStage::Process(FrameWork& work) {
   return OkStatus();
 }
 
+void CalibrateStage::CountAccepted(ImageCalibrationMethod source) {
+  ++line_calibrations_;
+  if (source == ImageCalibrationMethod::kModel) ++model_calibrations_;
+}
+
 void CalibrateStage::SaveState(StateWriter& out) const {
   out.Section("calibrate");
   tracker_.SaveState(out);
   out.Pod(line_tries_);
   out.Pod(line_calibrations_);
+  out.Pod(model_calibrations_);
   out.Pod(calibrated_frames_);
   out.Pod(start_pending_);
 }
@@ -312,6 +320,7 @@ Status CalibrateStage::LoadState(StateReader& in) {
   TL_RETURN_IF_ERROR(tracker_.LoadState(in));
   in.Pod(&line_tries_);
   in.Pod(&line_calibrations_);
+  in.Pod(&model_calibrations_);
   in.Pod(&calibrated_frames_);
   in.Pod(&start_pending_);
   return in.status();

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "touchline/calib/image_calibration.h"
 #include "touchline/calib/line_calibration.h"
 #include "touchline/calib/pitch_tracker.h"
 #include "touchline/geometry/homography.h"
@@ -75,6 +76,9 @@ class CalibrateStage : public Stage {
   // accepted.
   int line_tries() const { return line_tries_; }
   int line_calibrations() const { return line_calibrations_; }
+  // Of the accepted ones, those the landmark model found (the rest: the
+  // line search).
+  int model_calibrations() const { return model_calibrations_; }
   long long calibrated_frames() const { return calibrated_frames_; }
   // The stage's state for a checkpoint (math/state_io.h; analyze --resume);
   // not with options.background (real time, which writes no checkpoints:
@@ -88,11 +92,13 @@ class CalibrateStage : public Stage {
   // Background calibration: start it, follow the camera while it runs,
   // hand its result over (CalibrateStageOptions::background).
   Status TryLinesInBackground(FrameWork& work, const std::vector<Box>& people);
-  Status HandOver(FrameWork& work, const std::vector<Box>& people, Result<Homography> found);
+  Status HandOver(FrameWork& work, const std::vector<Box>& people, Result<ImageCalibration> found);
+  void CountAccepted(ImageCalibrationMethod source);
   // The calibration of one frame from nothing but its pitch lines (the
   // calib/ entry point this stage uses; a model-based calibrator slots in
   // here).
-  Result<Homography> CalibrateFromPitchLines(const FrameWork& work, const std::vector<Box>& people);
+  Result<ImageCalibration> CalibrateFromPitchLines(const FrameWork& work,
+                                                   const std::vector<Box>& people);
 
   PitchModel pitch_;
   std::optional<Homography> given_;
@@ -107,6 +113,7 @@ class CalibrateStage : public Stage {
   bool start_pending_ = false;
   int line_tries_ = 0;
   int line_calibrations_ = 0;
+  int model_calibrations_ = 0;
   long long calibrated_frames_ = 0;
 };
 

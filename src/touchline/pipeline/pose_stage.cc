@@ -7,7 +7,7 @@
 #include <fstream>
 #include <map>
 
-#include "touchline/pipeline/outputs.h"
+#include "touchline/io/tracking_outputs.h"
 #include "touchline/pose/pose_table.h"
 #include "touchline/util/file.h"
 #include "touchline/util/log.h"

@@ -15,7 +15,8 @@
 #include <map>
 
 #include "touchline/pipeline/analyze_options.h"
-#include "touchline/pipeline/outputs.h"
+#include "touchline/io/tracking_outputs.h"
+#include "touchline/pipeline/player_stats.h"
 #include "touchline/util/status.h"
 
 namespace touchline {

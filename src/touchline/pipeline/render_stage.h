@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "touchline/geometry/pitch_model.h"
-#include "touchline/pipeline/outputs.h"
+#include "touchline/io/tracking_outputs.h"
 #include "touchline/pipeline/stage.h"
 #include "touchline/pose/keypoints.h"
 #include "touchline/render/render.h"

@@ -1,4 +1,4 @@
-// Write stage: every frame's record goes to frames.csv (outputs.h), and its
+// Write stage: every frame's record goes to frames.csv (io/tracking_outputs.h), and its
 // rows either straight to the final outputs with the player statistics
 // accumulated as they go (real time: tracks.csv, mot_results.txt,
 // soccernet_gsr.json) or to tracks_pass1.csv for the post-match passes
@@ -13,7 +13,8 @@
 #include <string>
 
 #include "touchline/math/state_io.h"
-#include "touchline/pipeline/outputs.h"
+#include "touchline/io/tracking_outputs.h"
+#include "touchline/pipeline/player_stats.h"
 #include "touchline/pipeline/stage.h"
 
 namespace touchline {

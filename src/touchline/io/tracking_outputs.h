@@ -1,19 +1,19 @@
-// Streaming outputs of `touchline analyze`: rows are written frame by frame
-// (tracks.csv, MOTChallenge results, SoccerNet game-state-style JSON) and
-// per-player statistics are accumulated as they go, so memory does not grow
-// with match length. Also a streaming tracks.csv reader for the post-match
-// passes, which read back the rows of pass one instead of keeping them.
+// The row files of `touchline analyze`, written frame by frame so memory
+// does not grow with match length: tracks.csv, MOTChallenge results
+// (mot_results.txt) and SoccerNet game-state-style JSON (soccernet_gsr.json),
+// plus frames.csv (every decoded frame's time, cut and calibration). Also a
+// streaming reader of frames.csv + tracks.csv for the post-match passes,
+// which read back the rows of pass one instead of keeping them. Formats:
+// doc/formats.md.
 #pragma once
 
 #include <array>
 #include <filesystem>
 #include <fstream>
-#include <map>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "touchline/track/tracking_table.h"
 #include "touchline/util/json.h"
@@ -53,40 +53,6 @@ class TrackingStreamReader {
   int frames_line_ = 1, tracks_line_ = 1;
   std::optional<TrackingRow> pending_;
 };
-
-// Player statistics from a stream of rows (pitch positions and speeds).
-struct PlayerStats {
-  track_id_t track_id = kInvalidTrackId;
-  Role role = Role::kUnknown;
-  std::string team;
-  long long frames = 0;
-  long long frames_on_pitch = 0;  // Rows with a pitch position.
-  double distance_m = 0;
-  double top_speed_mps = 0;
-  int sprints = 0;
-  // Running state: the last position distance was counted from, and the
-  // time of the last row with a position.
-  std::optional<double> last_x_m, last_y_m;
-  time_ms_t last_time_ms = 0;
-  double above_since_ms = -1;
-  bool sprint_counted = false;
-};
-
-struct StatsOptions {
-  double sprint_speed_mps = 7.0;
-  double sprint_min_duration_s = 1.0;
-  // Steps across a longer gap are not counted as distance (the player was
-  // not seen; a straight line would under- or over-state it).
-  double max_step_gap_ms = 1000.0;
-  // Distance is summed between positions at least this far apart (a dead
-  // band): summing every frame's step would add the position noise (a few
-  // cm a frame from foot points and calibration) to the distance, which at
-  // 25 fps inflates a jogging player's distance by tens of percent.
-  double min_step_m = 0.25;
-};
-
-void AccumulateStats(const TrackingRow& row, const StatsOptions& options,
-                     std::map<track_id_t, PlayerStats>* stats);
 
 // Writes tracks.csv, mot_results.txt and soccernet_gsr.json in DIR.
 class OutputWriter {

@@ -1,7 +1,8 @@
-#include "touchline/pipeline/outputs.h"
+#include "touchline/io/tracking_outputs.h"
+
+#include <fmt/format.h>
 
 #include <cmath>
-#include <fmt/format.h>
 
 #include "touchline/io/mot.h"
 #include "touchline/util/csv.h"
@@ -54,7 +55,8 @@ Result<std::optional<TrackingRow>> TrackingStreamReader::PeekRow() {
                                  fmt::format("{}:{}", tracks_path_.string(), tracks_line_));
     if (!rows) return std::unexpected(rows.error());
     if (rows->size() != 1) {
-      return ParseError(fmt::format("{}:{}: expected one row", tracks_path_.string(), tracks_line_));
+      return ParseError(
+          fmt::format("{}:{}: expected one row", tracks_path_.string(), tracks_line_));
     }
     pending_ = (*rows)[0];
     return pending_;
@@ -62,7 +64,8 @@ Result<std::optional<TrackingRow>> TrackingStreamReader::PeekRow() {
   return std::optional<TrackingRow>();
 }
 
-Result<std::optional<std::pair<FrameRecord, std::vector<TrackingRow>>>> TrackingStreamReader::Next() {
+Result<std::optional<std::pair<FrameRecord, std::vector<TrackingRow>>>>
+TrackingStreamReader::Next() {
   using Out = std::optional<std::pair<FrameRecord, std::vector<TrackingRow>>>;
   std::string line;
   while (std::getline(frames_, line)) {
@@ -78,7 +81,8 @@ Result<std::optional<std::pair<FrameRecord, std::vector<TrackingRow>>>> Tracking
     FrameRecord record{*frame, *time, f[2] == "1", f[3] == "1", *alignment, std::nullopt};
     if (!Trim(f[5]).empty()) {
       const auto h = Split(f[5], ';');
-      if (h.size() != 9) return ParseError(where + ": column 'image_from_pitch': expected 9 numbers");
+      if (h.size() != 9)
+        return ParseError(where + ": column 'image_from_pitch': expected 9 numbers");
       cv::Matx33d m;
       for (int i = 0; i < 9; ++i) {
         const auto v = ParseDouble(h[i]);
@@ -103,48 +107,9 @@ Result<std::optional<std::pair<FrameRecord, std::vector<TrackingRow>>>> Tracking
   return Out();
 }
 
-void AccumulateStats(const TrackingRow& row, const StatsOptions& o,
-                     std::map<track_id_t, PlayerStats>* stats) {
-  if (row.role == Role::kBall) return;
-  PlayerStats& s = (*stats)[row.track_id];
-  s.track_id = row.track_id;
-  s.role = row.role;
-  if (!row.team.empty()) s.team = row.team;
-  ++s.frames;
-  if (!row.x_m || !row.y_m) return;
-  ++s.frames_on_pitch;
-  bool move_anchor = !s.last_x_m || row.time_ms - s.last_time_ms > o.max_step_gap_ms;
-  if (!move_anchor) {
-    const double step = std::hypot(*row.x_m - *s.last_x_m, *row.y_m - *s.last_y_m);
-    if (step >= o.min_step_m) {
-      s.distance_m += step;
-      move_anchor = true;
-    }
-  }
-  if (row.speed_mps) {
-    s.top_speed_mps = std::max(s.top_speed_mps, *row.speed_mps);
-    if (*row.speed_mps > o.sprint_speed_mps) {
-      if (s.above_since_ms < 0) {
-        s.above_since_ms = row.time_ms;
-        s.sprint_counted = false;
-      }
-      if (!s.sprint_counted && row.time_ms - s.above_since_ms >= 1000.0 * o.sprint_min_duration_s) {
-        ++s.sprints;
-        s.sprint_counted = true;
-      }
-    } else {
-      s.above_since_ms = -1;
-    }
-  }
-  if (move_anchor) {
-    s.last_x_m = row.x_m;
-    s.last_y_m = row.y_m;
-  }
-  s.last_time_ms = row.time_ms;
-}
-
-Result<OutputWriter> OutputWriter::Open(const std::filesystem::path& dir, const std::string& video_name,
-                                        double pitch_length_m, double pitch_width_m) {
+Result<OutputWriter> OutputWriter::Open(const std::filesystem::path& dir,
+                                        const std::string& video_name, double pitch_length_m,
+                                        double pitch_width_m) {
   OutputWriter w;
   w.dir_ = dir;
   w.video_name_ = video_name;
@@ -168,10 +133,14 @@ namespace {
 // SoccerNet GSR category ids (sn-gamestate: 1 player, 2 goalkeeper, 3 referee, 4 ball).
 int SoccerNetCategory(Role role) {
   switch (role) {
-    case Role::kGoalkeeper: return 2;
-    case Role::kReferee: return 3;
-    case Role::kBall: return 4;
-    default: return 1;
+    case Role::kGoalkeeper:
+      return 2;
+    case Role::kReferee:
+      return 3;
+    case Role::kBall:
+      return 4;
+    default:
+      return 1;
   }
 }
 
@@ -179,12 +148,10 @@ int SoccerNetCategory(Role role) {
 
 Status OutputWriter::WriteFrame(const FrameRecord& frame, const std::vector<TrackingRow>& rows) {
   const std::string image_id = fmt::format("{}", frame.frame + 1);
-  OrderedJson image = {{"image_id", image_id},
-                       {"file_name", fmt::format("{:06d}.jpg", frame.frame + 1)},
-                       {"frame", frame.frame},
-                       {"time_ms", frame.time_ms},
-                       {"is_labeled", true},
-                       {"calibrated", frame.calibrated}};
+  OrderedJson image = {
+      {"image_id", image_id}, {"file_name", fmt::format("{:06d}.jpg", frame.frame + 1)},
+      {"frame", frame.frame}, {"time_ms", frame.time_ms},
+      {"is_labeled", true},   {"calibrated", frame.calibrated}};
   images_ << (first_image_ ? "\n    " : ",\n    ") << image.dump();
   first_image_ = false;
   for (const auto& r : rows) {
@@ -200,9 +167,13 @@ Status OutputWriter::WriteFrame(const FrameRecord& frame, const std::vector<Trac
                      {"track_id", r.track_id},
                      {"supercategory", "object"},
                      {"category_id", SoccerNetCategory(r.role)},
-                     {"bbox_image", {{"x", r.box.x_px}, {"y", r.box.y_px}, {"w", r.box.w_px}, {"h", r.box.h_px},
-                                     {"x_center", r.box.x_px + r.box.w_px / 2},
-                                     {"y_center", r.box.y_px + r.box.h_px / 2}}}};
+                     {"bbox_image",
+                      {{"x", r.box.x_px},
+                       {"y", r.box.y_px},
+                       {"w", r.box.w_px},
+                       {"h", r.box.h_px},
+                       {"x_center", r.box.x_px + r.box.w_px / 2},
+                       {"y_center", r.box.y_px + r.box.h_px / 2}}}};
     if (r.x_m && r.y_m) {
       // SoccerNet GSR pitch coordinates: metres from the centre spot, y up
       // (doc/concepts.md conversion table).
@@ -241,8 +212,10 @@ Status OutputWriter::Close() {
                       {"pitch_length_m", length_m_},
                       {"pitch_width_m", width_m_}};
   out << "{\n  \"info\": " << info.dump() << ",\n  \"categories\": "
-      << OrderedJson::array({{{"id", 1}, {"name", "player"}}, {{"id", 2}, {"name", "goalkeeper"}},
-                             {{"id", 3}, {"name", "referee"}}, {{"id", 4}, {"name", "ball"}}})
+      << OrderedJson::array({{{"id", 1}, {"name", "player"}},
+                             {{"id", 2}, {"name", "goalkeeper"}},
+                             {{"id", 3}, {"name", "referee"}},
+                             {{"id", 4}, {"name", "ball"}}})
              .dump()
       << ",\n  \"images\": [";
   for (const char* part : {"soccernet_gsr.images.part", "soccernet_gsr.annotations.part"}) {
