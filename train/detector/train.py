@@ -31,7 +31,7 @@ import torch
 import torch.nn.functional as F
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from yolox import YOLOX, load_onnx_weights  # noqa: E402
+from yolox import YOLOX, Conv, load_onnx_weights  # noqa: E402
 
 CLASSES = ["ball", "goalkeeper", "player", "referee"]
 COCO_INIT = [32, 0, 0, 0]  # COCO class each new class starts from.
@@ -268,8 +268,8 @@ def evaluate(model, images, labels, w=960, h=544):
     return {c: average_precision(*per[c]) for c in per}
 
 
-def build_model(onnx_path):
-    model = YOLOX(len(CLASSES))
+def build_model(onnx_path, act="silu"):
+    model = YOLOX(len(CLASSES), act=act)
     coco_cls = load_onnx_weights(model, onnx_path, skip_classes=True)
     with torch.no_grad():
         for conv, (w, b) in zip(model.head.cls_preds, coco_cls):
@@ -301,6 +301,11 @@ def main():
     ap.add_argument("--full-scale-p", type=float, default=0.33)
     ap.add_argument("--eval-every", type=int, default=90)
     ap.add_argument("--max-minutes", type=float, default=0, help="stop (with a checkpoint) after this long; 0 = no limit")
+    ap.add_argument("--act", choices=["silu", "relu"], default="silu",
+                    help="activation of every convolution (relu: fused into the convolution by OpenCV DNN)")
+    ap.add_argument("--init", default="", help="start from this checkpoint's weights (e.g. the SiLU fine-tune) instead of COCO's")
+    ap.add_argument("--teacher", default="", help="distil from this checkpoint (a SiLU model): every convolution's output and the raw head are matched")
+    ap.add_argument("--distill", type=float, default=4.0, help="weight of the distillation loss")
     ap.add_argument("--seed", type=int, default=13)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--export", action="store_true", help="export best.pt to ONNX + card and exit")
@@ -312,7 +317,24 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     cw, ch = map(int, args.crop.split("x"))
 
-    model = build_model(args.coco_onnx)
+    model = build_model(args.coco_onnx, args.act)
+    if args.init and not os.path.exists(os.path.join(args.out, "last.pt")):
+        model.load_state_dict(torch.load(args.init)["model"])
+        print(f"weights from {args.init} ({args.act})", flush=True)
+    teacher, t_feats, s_feats = None, [], []
+    if args.teacher and not args.export:
+        teacher = YOLOX(len(CLASSES), act="silu")
+        teacher.load_state_dict(torch.load(args.teacher)["model"])
+        teacher.eval()
+        for p in teacher.parameters():
+            p.requires_grad_(False)
+        for net, store in ((teacher, t_feats), (model, s_feats)):
+            for m in net.modules():
+                if isinstance(m, Conv):
+                    # Only while training: evaluate() runs whole frames.
+                    m.register_forward_hook(lambda mod, i, o, store=store: store.append(o) if mod.training or store is t_feats else None)
+        if args.freeze != "none":
+            raise SystemExit("--teacher needs --freeze none")
     if args.export:
         # best.pt (the best valid score) when there is one, else last.pt (the
         # committed checkpoint; the best so far when the run ended at an eval).
@@ -320,6 +342,7 @@ def main():
         if not os.path.exists(path):
             path = os.path.join(args.out, "last.pt")
         best = torch.load(path)
+        model = build_model(args.coco_onnx, best.get("act", best.get("args", {}).get("act", "silu")))
         if "valid" not in best:
             best["valid"] = best["history"][-1]
         model.load_state_dict(best["model"])
@@ -392,6 +415,14 @@ def main():
         else:
             raw = model(x, raw=True)
         loss = yolox_loss(raw, ts, grid, stride, len(CLASSES))
+        if teacher is not None:
+            t_feats.clear()
+            with torch.no_grad():
+                t_raw = teacher(x, raw=True)
+            dl = sum(((s - t) ** 2).mean() / ((t ** 2).mean() + 1e-3) for s, t in zip(s_feats, t_feats)) / len(t_feats)
+            dl = dl + ((raw - t_raw) ** 2).mean() / ((t_raw ** 2).mean() + 1e-3)
+            loss = loss + args.distill * dl
+        s_feats.clear()
         opt.zero_grad()
         loss.backward()
         torch.nn.utils.clip_grad_norm_(trainable, 10.0)
@@ -410,7 +441,7 @@ def main():
             print(f"valid @ {done}: " + " ".join(f"{k} {v:.3f}" for k, v in r.items()), flush=True)
             if score > best_score:
                 best_score = score
-                torch.save({"model": model.state_dict(), "iteration": done, "valid": r}, os.path.join(args.out, "best.pt"))
+                torch.save({"model": model.state_dict(), "iteration": done, "valid": r, "act": args.act}, os.path.join(args.out, "best.pt"))
             save(done)
         elif done % 25 == 0:
             save(done)

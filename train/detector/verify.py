@@ -44,9 +44,11 @@ def main():
     w, h = map(int, args.size.split("x"))
     torch.set_num_threads(2)
 
-    model = YOLOX(args.classes).eval()
-    if args.pt:
-        model.load_state_dict(torch.load(args.pt)["model"])
+    ck = torch.load(args.pt) if args.pt else None
+    # The checkpoint says its activation (train.py --act); the COCO file is SiLU.
+    model = YOLOX(args.classes, act=ck.get("act", "silu") if ck else "silu").eval()
+    if ck:
+        model.load_state_dict(ck["model"])
     else:
         load_onnx_weights(model, args.onnx)
     tmp = tempfile.mkdtemp()

@@ -167,11 +167,23 @@ class Head(nn.Module):
         return torch.cat(outs, 2).permute(0, 2, 1)
 
 
+ACTIVATIONS = {"silu": nn.SiLU, "relu": nn.ReLU, "hardswish": nn.Hardswish, "leaky": lambda: nn.LeakyReLU(0.1)}
+
+
 class YOLOX(nn.Module):
-    def __init__(self, num_classes=80):
+    """act: "silu" (the paper's, and the COCO file's) or "relu" (cheaper on
+    OpenCV 4.6's CPU path: fused into the convolution, where SiLU is a
+    separate layer evaluated one expf at a time)."""
+
+    def __init__(self, num_classes=80, act="silu"):
         super().__init__()
         self.backbone = PAFPN()
         self.head = Head(num_classes)
+        self.act = act
+        if act != "silu":
+            for m in self.modules():
+                if isinstance(m, Conv):
+                    m.act = ACTIVATIONS[act]()
 
     def forward(self, x, raw=False):
         return self.head(self.backbone(x), raw)

@@ -1,7 +1,8 @@
 #include "touchline/pipeline/analyze_options.h"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 #include <functional>
 #include <map>
 
@@ -59,17 +60,21 @@ Status AnalyzeOptions::Validate() const {
   }
   if (team_fit_samples < 5) return InvalidArgument("analyze: team_fit_samples must be >= 5");
   if (team_fit_min_frames < 1) return InvalidArgument("analyze: team_fit_min_frames must be >= 1");
-  if (!(max_player_speed_mps > 0)) return InvalidArgument("analyze: max_player_speed_mps must be > 0");
+  if (!(max_player_speed_mps > 0))
+    return InvalidArgument("analyze: max_player_speed_mps must be > 0");
   if (!(max_ball_speed_mps > 0)) return InvalidArgument("analyze: max_ball_speed_mps must be > 0");
   if (!(max_ball_jump_px > 0)) return InvalidArgument("analyze: max_ball_jump_px must be > 0");
   if (!(ball_max_lost_ms > 0)) return InvalidArgument("analyze: ball_max_lost_ms must be > 0");
   if (!(max_gap_fill_ms >= 0)) return InvalidArgument("analyze: max_gap_fill_ms must be >= 0");
   if (!(link_max_gap_ms >= 0)) return InvalidArgument("analyze: link_max_gap_ms must be >= 0");
-  if (!(smoothing_window_ms >= 0)) return InvalidArgument("analyze: smoothing_window_ms must be >= 0");
+  if (!(smoothing_window_ms >= 0))
+    return InvalidArgument("analyze: smoothing_window_ms must be >= 0");
   if (!(sprint_speed_mps > 0)) return InvalidArgument("analyze: sprint_speed_mps must be > 0");
-  if (!(sprint_min_duration_s >= 0)) return InvalidArgument("analyze: sprint_min_duration_s must be >= 0");
+  if (!(sprint_min_duration_s >= 0))
+    return InvalidArgument("analyze: sprint_min_duration_s must be >= 0");
   if (!(trail_ms >= 0)) return InvalidArgument("analyze: trail_ms must be >= 0");
-  if (video_codec.size() != 4) return InvalidArgument("analyze: video_codec must be a 4-character FourCC");
+  if (video_codec.size() != 4)
+    return InvalidArgument("analyze: video_codec must be a 4-character FourCC");
   TL_RETURN_IF_ERROR(torso.Validate());
   TL_RETURN_IF_ERROR(team.Validate());
   TL_RETURN_IF_ERROR(voter.Validate());
@@ -79,21 +84,28 @@ Status AnalyzeOptions::Validate() const {
   TL_RETURN_IF_ERROR(shot_cut.Validate());
   if (pose) {
     if (mode == AnalyzeMode::kRealTime) {
-      return InvalidArgument("analyze: --pose runs in post-match mode only (real time has no time budget for it)");
+      return InvalidArgument(
+          "analyze: --pose runs in post-match mode only (real time has no time budget for it)");
     }
     TL_RETURN_IF_ERROR(pose_stage.Validate());
   }
   if (auto_calibration_interval_frames < 1) {
     return InvalidArgument("analyze: auto_calibration_interval_frames must be >= 1");
   }
+  if (line_search_every_tries < 1) {
+    return InvalidArgument("analyze: line_search_every_tries must be >= 1");
+  }
   TL_RETURN_IF_ERROR(line_calibration.Validate());
   // Negative detection_hz and line_refine_interval_frames 0 mean the mode's
   // default (ApplyModeDefaults).
-  if (!std::isfinite(detection_hz)) return InvalidArgument("analyze: detection_hz must be a finite number >= 0");
-  if (line_refine_interval_frames < 0) return InvalidArgument("analyze: line_refine_interval_frames must be >= 1");
+  if (!std::isfinite(detection_hz))
+    return InvalidArgument("analyze: detection_hz must be a finite number >= 0");
+  if (line_refine_interval_frames < 0)
+    return InvalidArgument("analyze: line_refine_interval_frames must be >= 1");
   TL_RETURN_IF_ERROR(carry.Validate());
   if (live && mode != AnalyzeMode::kRealTime) {
-    return InvalidArgument("analyze: --live (read the video at its own frame rate) needs --mode realtime");
+    return InvalidArgument(
+        "analyze: --live (read the video at its own frame rate) needs --mode realtime");
   }
   return OkStatus();
 }
@@ -187,8 +199,9 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
        [o](const Json& v, const std::string& where) -> Status {
          if (!v.is_string()) return InvalidArgument(where + ": expected \"sort\" or \"bytetrack\"");
          auto kind = TrackerKindFromString(v.get<std::string>());
-         if (!kind) return InvalidArgument(where + ": expected \"sort\" or \"bytetrack\", got '" +
-                                           v.get<std::string>() + "'");
+         if (!kind)
+           return InvalidArgument(where + ": expected \"sort\" or \"bytetrack\", got '" +
+                                  v.get<std::string>() + "'");
          o->tracker.kind = *kind;
          return OkStatus();
        }},
@@ -237,15 +250,19 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
       {"fatigue_late_s", window(&o->pose_stage.biomechanics.fatigue.late_s)},
   };
   auto group = [&](std::map<std::string, Setter>* setters) -> Setter {
-    return [setters](const Json& v, const std::string& where) { return ApplyObject(v, where, *setters); };
+    return [setters](const Json& v, const std::string& where) {
+      return ApplyObject(v, where, *setters);
+    };
   };
   std::map<std::string, Setter> top = {
       {"mode",
        [o](const Json& v, const std::string& where) -> Status {
-         if (!v.is_string()) return InvalidArgument(where + ": expected \"postmatch\" or \"realtime\"");
+         if (!v.is_string())
+           return InvalidArgument(where + ": expected \"postmatch\" or \"realtime\"");
          auto mode = AnalyzeModeFromString(v.get<std::string>());
-         if (!mode) return InvalidArgument(where + ": expected \"postmatch\" or \"realtime\", got '" +
-                                           v.get<std::string>() + "'");
+         if (!mode)
+           return InvalidArgument(where + ": expected \"postmatch\" or \"realtime\", got '" +
+                                  v.get<std::string>() + "'");
          o->mode = *mode;
          return OkStatus();
        }},
@@ -253,6 +270,7 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
       {"calibration", Text(&o->calibration)},
       {"auto_calibration", Boolean(&o->auto_calibration)},
       {"auto_calibration_interval_frames", Integer(&o->auto_calibration_interval_frames)},
+      {"line_search_every_tries", Integer(&o->line_search_every_tries)},
       {"detections", Text(&o->detections)},
       {"input_width_px", Integer(&o->input_width_px)},
       {"input_height_px", Integer(&o->input_height_px)},

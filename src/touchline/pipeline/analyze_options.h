@@ -36,8 +36,8 @@ struct AnalyzeOptions {
   // the crowd) would otherwise be tracked and, worse, clustered as a "team".
   AnalyzeOptions() { detector.pitch_mask.enabled = true; }
 
-  std::string video;         // Input: file, folder or stream (video/frame_source.h).
-  std::string out_dir;       // Output folder (created).
+  std::string video;    // Input: file, folder or stream (video/frame_source.h).
+  std::string out_dir;  // Output folder (created).
   // Replace the outputs of an earlier run in out_dir (and only those files);
   // without it such a folder is refused (pipeline/run_folder.h). Not a config
   // file key: replacing results is decided on the command line.
@@ -62,6 +62,9 @@ struct AnalyzeOptions {
   // on a CPU). Off: frames stay uncalibrated until a given calibration.
   bool auto_calibration = true;
   int auto_calibration_interval_frames = 12;
+  // The line search backs up the landmark model on a shot's first try and
+  // every this-many-th failed try (frame_policy.h).
+  int line_search_every_tries = 4;
   LineCalibrationOptions line_calibration;
   // Detector model; empty = DefaultDetectorModel() (detect/detector.h: the
   // soccer-trained YOLOX-nano in models/, card beside it).
@@ -78,7 +81,7 @@ struct AnalyzeOptions {
   // instead of running the detector: re-analysing with cached detections,
   // or ground-truth boxes in tests. Its frames must match the video's.
   std::string detections;
-  long long max_frames = 0;   // Stop after this many frames; 0 = all.
+  long long max_frames = 0;  // Stop after this many frames; 0 = all.
   // Detector runs per video second (pipeline/frame_policy.h); between them
   // the boxes are carried by optical flow (pipeline/carry_stage.h). 0 =
   // every frame; negative = the mode's default (10 Hz in both modes).
@@ -95,10 +98,10 @@ struct AnalyzeOptions {
   // (pipeline/online_pass.h); the outputs are the same either way.
   bool threads = true;
   CarryStageOptions carry;
-  bool write_videos = true;   // annotated.mp4 and radar.mp4.
+  bool write_videos = true;          // annotated.mp4 and radar.mp4.
   std::string video_codec = "mp4v";  // VideoWriter FourCC (always available in FFmpeg).
 
-  DetectorOptions detector;   // model/size filled from the fields above.
+  DetectorOptions detector;  // model/size filled from the fields above.
   TorsoColorOptions torso;
   TeamClusterOptions team;
   TeamVoterOptions voter;

@@ -96,13 +96,15 @@ namespace {
 constexpr int kBackgroundNice = 10;
 
 // The pitch-landmark model first (any camera), the line search when the
-// model's result is refused (calib/image_calibration.h). Thread-safe: it
-// reads only its arguments.
+// model's result is refused and line_search is set (the policy's
+// FramePlan::line_search; calib/image_calibration.h). Thread-safe: it reads
+// only its arguments.
 Result<ImageCalibration> CalibrateImage(const cv::Mat& image, long long frame,
                                         const PitchModel& pitch, const std::vector<Box>& people,
-                                        const LineCalibrationOptions& lines) {
+                                        const LineCalibrationOptions& lines, bool line_search) {
   ImageCalibrationOptions options;
   options.lines = lines;
+  options.method = line_search ? ImageCalibrationMethod::kBoth : ImageCalibrationMethod::kModel;
   TL_ASSIGN_OR_RETURN(ImageCalibration found, CalibrateFromImage(image, pitch, people, options));
   LogInfo(
       "frame {}: calibrated from the {} (landmarks {}, inliers {}, line precision {:.2f}, quality "
@@ -117,7 +119,7 @@ Result<ImageCalibration> CalibrateImage(const cv::Mat& image, long long frame,
 Result<ImageCalibration> CalibrateStage::CalibrateFromPitchLines(const FrameWork& work,
                                                                  const std::vector<Box>& people) {
   return CalibrateImage(work.frame.image, work.frame.index, pitch_, people,
-                        options_.line_calibration);
+                        options_.line_calibration, work.plan.line_search);
 }
 
 Status CalibrateStage::HandOver(FrameWork& work, const std::vector<Box>& people,
@@ -206,14 +208,15 @@ Status CalibrateStage::TryLinesInBackground(FrameWork& work, const std::vector<B
   auto anchored = b->scout->Anchor(work.frame.image, Homography{}, people, /*use_lines=*/false);
   if (!anchored) return std::unexpected(anchored.error());
   Background* raw = b.get();
-  b->thread = std::thread([raw, image = work.frame.image.clone(), frame = work.frame.index,
-                           pitch = pitch_, people, lines = options_.line_calibration] {
-    // Below the pipeline's threads: on a busy machine the frames keep the
-    // cores and the calibration takes what is left (Linux: a thread's nice).
-    setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kBackgroundNice);
-    raw->result.emplace(CalibrateImage(image, frame, pitch, people, lines));
-    raw->done.store(true);
-  });
+  b->thread =
+      std::thread([raw, image = work.frame.image.clone(), frame = work.frame.index, pitch = pitch_,
+                   people, lines = options_.line_calibration, line_search = work.plan.line_search] {
+        // Below the pipeline's threads: on a busy machine the frames keep the
+        // cores and the calibration takes what is left (Linux: a thread's nice).
+        setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kBackgroundNice);
+        raw->result.emplace(CalibrateImage(image, frame, pitch, people, lines, line_search));
+        raw->done.store(true);
+      });
   background_ = std::move(b);
   return OkStatus();
 }

@@ -14,6 +14,9 @@ Status FramePolicyOptions::Validate() const {
   if (auto_calibration_interval_frames < 1) {
     return InvalidArgument("analyze: auto_calibration_interval_frames must be >= 1");
   }
+  if (line_search_every_tries < 1) {
+    return InvalidArgument("analyze: line_search_every_tries must be >= 1");
+  }
   if (max_misaligned_frames < 1)
     return InvalidArgument("analyze: max_misaligned_frames must be >= 1");
   return OkStatus();
@@ -51,6 +54,7 @@ void FramePolicy::PlanCalibration(FrameWork* work) {
     frames_since_refine_ = 0;
     misaligned_frames_ = 0;
     last_valid_ = false;
+    failed_tries_ = 0;
   }
   p.refine_lines = !last_valid_ || frames_since_refine_ + 1 >= options_.line_refine_interval_frames;
   p.drop_calibration = misaligned_frames_ > options_.max_misaligned_frames;
@@ -59,6 +63,7 @@ void FramePolicy::PlanCalibration(FrameWork* work) {
                 (work->cut || frames_since_lines_ < 0 ||
                  frames_since_lines_ >= options_.auto_calibration_interval_frames);
   p.lines_first = work->cut;
+  p.line_search = failed_tries_ % options_.line_search_every_tries == 0;
 }
 
 void FramePolicy::ObserveCalibration(const FrameWork& work) {
@@ -66,6 +71,7 @@ void FramePolicy::ObserveCalibration(const FrameWork& work) {
   const bool valid = work.calibration.valid;
   if (work.calibration_step == CalibrationStep::kFromLines) {
     frames_since_lines_ = 0;
+    failed_tries_ = valid ? 0 : failed_tries_ + 1;
   } else if (work.calibration_step == CalibrationStep::kLastFailed) {
     ++frames_since_lines_;
   }
@@ -89,6 +95,7 @@ void FramePolicy::SaveCalibrationState(StateWriter& out) const {
   out.Pod(last_valid_);
   out.Pod(misaligned_frames_);
   out.Pod(frames_since_lines_);
+  out.Pod(failed_tries_);
 }
 
 Status FramePolicy::LoadCalibrationState(StateReader& in) {
@@ -98,6 +105,7 @@ Status FramePolicy::LoadCalibrationState(StateReader& in) {
   in.Pod(&last_valid_);
   in.Pod(&misaligned_frames_);
   in.Pod(&frames_since_lines_);
+  in.Pod(&failed_tries_);
   return in.status();
 }
 

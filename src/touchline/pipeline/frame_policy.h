@@ -19,6 +19,10 @@
 //    otherwise at most every auto_calibration_interval_frames frames; after
 //    a cut the lines are tried before the last homography (which belongs to
 //    another view), after a loss within a shot the last homography first.
+//    A try is the landmark model, backed by the line search on the shot's
+//    first try and every line_search_every_tries-th failed one after it (the
+//    line search costs up to a second a try; views it cannot calibrate, such
+//    as close-ups, would otherwise cost that every half second).
 //  - What a cut resets (each stage's OnCut): the player tracker and its
 //    per-track speed state, the camera-motion and flow state, the pitch
 //    calibration, the ball track, the annotated video's trails; the next
@@ -45,6 +49,10 @@ struct FramePolicyOptions {
   // frames (each try costs about a second on a CPU); false: never.
   bool auto_calibration = true;
   int auto_calibration_interval_frames = 12;
+  // While a shot stays uncalibrated, the line search backs up the landmark
+  // model on the shot's first try and then on every this-many-th failed try
+  // (1: every try); the other tries use the model alone.
+  int line_search_every_tries = 4;
   // A second at 25 fps of bad alignment: stop trusting the calibration.
   int max_misaligned_frames = 25;
   // Anchor the first frame on a given calibration.
@@ -87,6 +95,7 @@ class FramePolicy {
   bool last_valid_ = false;
   int misaligned_frames_ = 0;
   int frames_since_lines_ = -1;  // -1: never tried.
+  int failed_tries_ = 0;         // Calibration tries failed since the shot began or a success.
 };
 
 }  // namespace touchline

@@ -142,6 +142,58 @@ TEST(FramePolicy, AfterACutTheLinesComeFirstAndAreDueAtOnce) {
   EXPECT_TRUE(cut.plan.lines_first);
 }
 
+// A shot the image calibration keeps failing on: every try runs the
+// landmark model, the line search only on the first and every 4th failed
+// try; a cut starts the count again, and so does a success.
+TEST(FramePolicy, TheLineSearchBacksUpTheModelOnTheFirstAndEveryFourthFailedTry) {
+  FramePolicyOptions o;
+  o.auto_calibration_interval_frames = 1;  // A try every other frame.
+  FramePolicy policy(o);
+  std::vector<bool> search;
+  int frame = 0;
+  // Frames until the next try (the ones between report that the last
+  // homography did not re-anchor), then the try itself.
+  auto try_once = [&](bool cut, bool success) {
+    while (true) {
+      FrameWork w = At(frame++, 25, cut);
+      policy.PlanCalibration(&w);
+      if (!w.plan.try_lines) {
+        ASSERT_FALSE(cut);
+        w.calibration_step = CalibrationStep::kLastFailed;
+        policy.ObserveCalibration(w);
+        continue;
+      }
+      search.push_back(w.plan.line_search);
+      w.calibration_step = CalibrationStep::kFromLines;
+      w.calibration.valid = success;
+      policy.ObserveCalibration(w);
+      break;
+    }
+    if (success) {  // Followed one frame, misaligned: lost again.
+      FrameWork lost = At(frame++, 25);
+      policy.PlanCalibration(&lost);
+      lost.calibration_step = CalibrationStep::kTracked;
+      policy.ObserveCalibration(lost);
+    }
+  };
+  for (int i = 0; i < 6; ++i) try_once(false, false);  // Tries 1-6 fail.
+  try_once(true, false);                               // A cut: a new shot.
+  try_once(false, false);
+  try_once(false, true);   // Calibrated, then lost.
+  try_once(false, false);  // The count starts again.
+  EXPECT_EQ(search,
+            (std::vector<bool>{true, false, false, false, true, false, true, false, false, true}));
+  o.line_search_every_tries = 1;
+  FramePolicy every(o);
+  for (int i = 0; i < 3; ++i) {
+    FrameWork w = At(i, 25, /*cut=*/i > 0);
+    every.PlanCalibration(&w);
+    EXPECT_TRUE(w.plan.line_search) << i;
+    w.calibration_step = CalibrationStep::kFromLines;
+    every.ObserveCalibration(w);
+  }
+}
+
 TEST(FramePolicy, InvalidInputNamesTheField) {
   FramePolicyOptions o;
   o.detection_hz = -1;
@@ -156,6 +208,9 @@ TEST(FramePolicy, InvalidInputNamesTheField) {
   o = {};
   o.max_misaligned_frames = 0;
   EXPECT_NE(o.Validate().error().message.find("max_misaligned_frames"), std::string::npos);
+  o = {};
+  o.line_search_every_tries = 0;
+  EXPECT_NE(o.Validate().error().message.find("line_search_every_tries"), std::string::npos);
   EXPECT_TRUE(FramePolicyOptions{}.Validate());
 }
 

@@ -46,6 +46,10 @@ struct FramePlan {
   // While uncalibrated: calibration from the pitch lines alone is due this
   // frame (it costs about a second, so it is rate-limited).
   bool try_lines = false;
+  // With try_lines: the line search may follow when the landmark model's
+  // calibration is refused; false: the model alone (a forward pass of tens
+  // of ms, where the line search costs up to a second).
+  bool line_search = true;
   // While uncalibrated: try the lines before the last homography (after a
   // cut the last homography belongs to another view).
   bool lines_first = false;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <numeric>
-
 #include <opencv2/imgproc.hpp>
 
 namespace touchline {
@@ -37,18 +36,23 @@ Result<ShotCutMeasure> ShotCutDetector::Push(const cv::Mat& bgr) {
   if (bgr.empty() || bgr.type() != CV_8UC3) {
     return InvalidArgument("shot-cut detection needs a non-empty 8-bit BGR frame");
   }
+  // The histogram uses a larger image than the structure: colours of small
+  // regions (a scoreboard, the ball) should count little, but not vanish.
+  // Both come from one area-averaged reduction of the frame (the structure
+  // image is reduced again from it): a 1080p frame is read once, not twice.
+  // The reduction is by a whole factor (at most 256 px wide), which is
+  // OpenCV's fast area path: 1920x1080 -> 240x135 takes a third of the
+  // time of 256x144.
+  cv::Mat small, gray, hsv, hist, mid;
+  const int factor = (bgr.cols + 255) / 256;
+  cv::resize(bgr, mid, cv::Size(std::max(1, bgr.cols / factor), std::max(1, bgr.rows / factor)), 0,
+             0, cv::INTER_AREA);
   const double scale = static_cast<double>(options_.structure_width_px) / bgr.cols;
   const int h = std::max(8, static_cast<int>(bgr.rows * scale + 0.5));
-  cv::Mat small, gray, hsv, hist;
-  cv::resize(bgr, small, cv::Size(options_.structure_width_px, h), 0, 0, cv::INTER_AREA);
+  cv::resize(mid, small, cv::Size(options_.structure_width_px, h), 0, 0, cv::INTER_AREA);
   cv::cvtColor(small, gray, cv::COLOR_BGR2GRAY);
   gray.convertTo(gray, CV_32F);
   cv::GaussianBlur(gray, gray, cv::Size(3, 3), 0);
-  // The histogram uses a larger image than the structure: colours of small
-  // regions (a scoreboard, the ball) should count little, but not vanish.
-  cv::Mat mid;
-  cv::resize(bgr, mid, cv::Size(std::min(bgr.cols, 256), std::max(1, bgr.rows * std::min(bgr.cols, 256) / bgr.cols)),
-             0, 0, cv::INTER_AREA);
   cv::cvtColor(mid, hsv, cv::COLOR_BGR2HSV);
   const int channels[] = {0, 1};
   const int sizes[] = {options_.hue_bins, options_.saturation_bins};
@@ -69,9 +73,9 @@ Result<ShotCutMeasure> ShotCutDetector::Push(const cv::Mat& bgr) {
       m.structure_distance = 1.0;  // The frame size changed: a new source.
     }
     m.score = 0.5 * m.histogram_distance + 0.5 * m.structure_distance;
-    const double mean =
-        recent_.empty() ? 0.0
-                        : std::accumulate(recent_.begin(), recent_.end(), 0.0) / recent_.size();
+    const double mean = recent_.empty()
+                            ? 0.0
+                            : std::accumulate(recent_.begin(), recent_.end(), 0.0) / recent_.size();
     const bool strong = m.score > options_.high_threshold;
     const bool relative = m.score > options_.low_threshold &&
                           m.score > options_.adaptive_ratio * std::max(mean, 0.01);
