@@ -322,6 +322,16 @@ Status RunOnline(const AnalyzeOptions& o, const StopFlag* stop, const ResumePoin
     w.pitch_mask.enabled = false;  // A crop has too little grass to find the pitch.
     TL_ASSIGN_OR_RETURN(ball_window, Detector::Create(w));
   }
+  if (realtime) {
+    // Before the first frame arrives: a live feed must not see the
+    // detectors' first, slow forward passes as a stall (detect_stage.h).
+    TL_RETURN_IF_ERROR(detect->WarmUp(cv::Size(info.width_px, info.height_px)));
+    if (ball_window) {
+      const cv::Mat grey(ball_window->InputSize(), CV_8UC3, cv::Scalar(128, 128, 128));
+      TL_ASSIGN_OR_RETURN(auto ignored, ball_window->Detect(grey));
+      (void)ignored;
+    }
+  }
   TL_ASSIGN_OR_RETURN(auto ball_tracker,
                       CreateBallTracker(ball_options.tracker, ball_window.get()));
   BallStage ball(std::move(ball_tracker));

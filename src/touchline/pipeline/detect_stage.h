@@ -39,6 +39,12 @@ class DetectStage : public Stage {
   // running the detector, and reads the frame's line of a detections file,
   // so the stage stands where it stood when the checkpoint was taken.
   Status Skip(const FrameWork& work);
+  // Runs the detector once on a mid-grey frame of this size, results
+  // discarded and not counted: OpenCV DNN's first forward pass allocates
+  // and tunes its layers and takes several times a normal one, which a
+  // live feed would see as a stall of its first frames. Nothing to do with
+  // a detections file.
+  Status WarmUp(cv::Size frame_size);
 
  private:
   explicit DetectStage(DetectStageOptions options) : options_(std::move(options)) {}

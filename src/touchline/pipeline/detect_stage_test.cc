@@ -106,6 +106,37 @@ TEST(DetectStage, InvalidInputNamesTheFileAndFrame) {
   EXPECT_NE(no_model.error().ToString().find("no_such_model.onnx"), std::string::npos);
 }
 
+// The warm-up runs the committed detector once on a grey frame: no run is
+// counted, the next real frame is detected as usual; with a detections file
+// it does nothing; a zero size is refused.
+TEST(DetectStage, WarmUpIsNotARunAndLeavesTheFramesAlone) {
+  DetectStageOptions o;
+  o.detector.model_path = DefaultDetectorModel();
+  o.detector.input_width_px = 320;
+  o.detector.input_height_px = 192;
+  auto stage = DetectStage::Create(o);
+  ASSERT_TRUE(stage) << stage.error().ToString();
+  ASSERT_TRUE((*stage)->WarmUp(cv::Size(320, 240)));
+  EXPECT_EQ((*stage)->runs(), 0);
+  FrameWork w = Work(0, true);
+  ASSERT_TRUE((*stage)->Process(w));
+  EXPECT_TRUE(w.detected);
+  EXPECT_EQ((*stage)->runs(), 1);
+  const Status bad = (*stage)->WarmUp(cv::Size(0, 240));
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("frame size"), std::string::npos);
+
+  const auto dir = testing::TempDir();
+  DetectStageOptions file;
+  file.detections_file = WriteFile(dir, 2).string();
+  auto from_file = DetectStage::Create(file);
+  ASSERT_TRUE(from_file);
+  ASSERT_TRUE((*from_file)->WarmUp(cv::Size(320, 240)));
+  FrameWork first = Work(0, true);
+  ASSERT_TRUE((*from_file)->Process(first));  // Still frame 0's line.
+  EXPECT_EQ(first.people.size(), 1u);
+}
+
 TEST(DetectStage, SplitKeepsPeopleAndBallsOnly) {
   std::vector<Detection> people, balls;
   SplitDetections({{Box{0, 0, 1, 1}, 0.5f, Role::kReferee, 0},

@@ -130,12 +130,30 @@ Status RunOnlinePass(const OnlineStages& st, const OnlinePassOptions& options, c
     if (report->frames > 0) report->last_step_ms = work.frame.time_ms - report->last_ms;
     report->last_ms = work.frame.time_ms;
     st.policy->PlanCalibration(&work);
+    const double main_start_s = MonotonicSeconds();
+    std::string slowest;
+    double slowest_ms = 0;
     for (Stage* s : st.stages) {
       if (work.cut) s->OnCut();
+      const double t = MonotonicSeconds();
       TL_RETURN_IF_ERROR(main_clock.Time(*s, work));
+      if (const double ms = 1000.0 * (MonotonicSeconds() - t); ms > slowest_ms) {
+        slowest_ms = ms;
+        slowest = std::string(s->Name());
+      }
     }
     st.policy->ObserveCalibration(work);
-    report->latency.Add(1000.0 * (MonotonicSeconds() - work.arrival_s));
+    const double latency_ms = 1000.0 * (MonotonicSeconds() - work.arrival_s);
+    report->latency.Add(latency_ms);
+    if (latency_ms > 100) {
+      // Where a slow frame's time went (--verbose): waiting before the main
+      // thread (decode, detection, queues) or in one of its stages.
+      LogDebug(
+          "frame {}: latency {:.0f} ms, {:.0f} ms before the main thread's stages, slowest {} "
+          "{:.0f} ms",
+          work.frame.index, latency_ms, 1000.0 * (main_start_s - work.arrival_s), slowest,
+          slowest_ms);
+    }
     for (Stage* s : st.after) TL_RETURN_IF_ERROR(main_clock.Time(*s, work));
     if (st.on_frame) st.on_frame(work);
     ++report->frames;
