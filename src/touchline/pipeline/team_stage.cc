@@ -1,6 +1,7 @@
 #include "touchline/pipeline/team_stage.h"
 
 #include <algorithm>
+#include <opencv2/imgproc.hpp>
 
 #include "touchline/util/log.h"
 
@@ -15,6 +16,14 @@ Status TeamStageOptions::Validate() const {
   if (!(pitch_length_m > 0) || !(pitch_width_m > 0))
     return InvalidArgument("analyze: team pitch size must be > 0");
   return OkStatus();
+}
+
+void TeamStage::WarmUp() const {
+  cv::Mat frame(96, 128, CV_8UC3, cv::Scalar(60, 140, 70));  // Grass green (BGR).
+  cv::rectangle(frame, cv::Rect(56, 24, 16, 48), cv::Scalar(200, 40, 40), cv::FILLED);
+  if (const auto grass = EstimateGrassColor(frame)) {
+    (void)ExtractTorsoColor(frame, Box{56, 24, 16, 48}, *grass, options_.torso);
+  }
 }
 
 Status TeamStage::Process(FrameWork& work) {

@@ -43,6 +43,12 @@ class TeamStage : public Stage {
   // Keeps everything across a cut: the kits do not change, and track ids
   // are never reused.
 
+  // Runs the colour path once on a small synthetic frame (a grass field with
+  // one figure), nothing kept: OpenCV builds its L*a*b* conversion tables
+  // on the first conversion (about 100 ms), which a live feed would see as
+  // a stall of its first frame. Real time calls it before the feed starts.
+  void WarmUp() const;
+
   // The team colours, once fitted.
   const std::optional<TeamModel>& model() const { return model_; }
   // True for the one frame at which the model was fitted.

@@ -90,6 +90,30 @@ TEST(TeamStage, NominalTwoKitsAndTheRefereeApartAfterTheFit) {
   EXPECT_EQ(carried.rows[3].team, b);
 }
 
+// The warm-up keeps nothing: a warmed-up stage gathers, fits and labels
+// exactly as a fresh one.
+TEST(TeamStage, WarmUpLeavesTheFitAndTheLabelsAsTheyWere) {
+  TeamStageOptions o;
+  o.fit_samples = 30;
+  o.fit_min_frames = 5;
+  TeamStage fresh(o), warmed(o);
+  warmed.WarmUp();
+  EXPECT_FALSE(warmed.model());
+  for (int f = 0; f < 8; ++f) {
+    FrameWork a = Frame(f), b = Frame(f);
+    ASSERT_TRUE(fresh.Process(a));
+    ASSERT_TRUE(warmed.Process(b));
+    EXPECT_EQ(fresh.fitted_now(), warmed.fitted_now()) << f;
+    ASSERT_EQ(a.rows.size(), b.rows.size());
+    for (size_t r = 0; r < a.rows.size(); ++r) {
+      EXPECT_EQ(a.rows[r].team, b.rows[r].team) << f << " " << r;
+      EXPECT_EQ(a.rows[r].role, b.rows[r].role) << f << " " << r;
+    }
+  }
+  ASSERT_TRUE(warmed.model());
+  EXPECT_EQ(warmed.model()->team_count, fresh.model()->team_count);
+}
+
 TEST(TeamStage, InvalidInputNamesTheField) {
   TeamStageOptions o;
   o.fit_samples = 2;
