@@ -327,11 +327,7 @@ Status RunOnline(const AnalyzeOptions& o, const StopFlag* stop, const ResumePoin
     // detectors' first, slow forward passes as a stall (detect_stage.h).
     TL_RETURN_IF_ERROR(detect->WarmUp(cv::Size(info.width_px, info.height_px)));
     team.WarmUp();
-    if (ball_window) {
-      const cv::Mat grey(ball_window->InputSize(), CV_8UC3, cv::Scalar(128, 128, 128));
-      TL_ASSIGN_OR_RETURN(auto ignored, ball_window->Detect(grey));
-      (void)ignored;
-    }
+    if (ball_window) TL_RETURN_IF_ERROR(WarmUpDetector(*ball_window, ball_window->InputSize()));
   }
   TL_ASSIGN_OR_RETURN(auto ball_tracker,
                       CreateBallTracker(ball_options.tracker, ball_window.get()));

@@ -56,15 +56,18 @@ Result<std::vector<Detection>> DetectStage::ReadLine(const Frame& frame) {
   return ParseError(fmt::format("{}: no detections for frame {} (file ended)", path, frame.index));
 }
 
-Status DetectStage::WarmUp(cv::Size frame_size) {
-  if (!detector_) return OkStatus();
+Status WarmUpDetector(Detector& detector, cv::Size frame_size) {
   if (frame_size.width <= 0 || frame_size.height <= 0) {
     return InvalidArgument("detector warm-up: the frame size must be positive");
   }
   const cv::Mat grey(frame_size, CV_8UC3, cv::Scalar(128, 128, 128));
-  TL_ASSIGN_OR_RETURN(auto ignored, detector_->Detect(grey));
+  TL_ASSIGN_OR_RETURN(auto ignored, detector.Detect(grey));
   (void)ignored;
   return OkStatus();
+}
+
+Status DetectStage::WarmUp(cv::Size frame_size) {
+  return detector_ ? WarmUpDetector(*detector_, frame_size) : OkStatus();
 }
 
 Status DetectStage::Process(FrameWork& work) {

@@ -57,6 +57,10 @@ class DetectStage : public Stage {
   bool skip_earlier_ = false;
 };
 
+// Runs `detector` once on a mid-grey frame of this size, results discarded
+// (DetectStage::WarmUp; also the ball tracker's window detector).
+Status WarmUpDetector(Detector& detector, cv::Size frame_size);
+
 // Splits detections into people (person, player, goalkeeper, referee) and
 // balls; other roles are dropped.
 void SplitDetections(const std::vector<Detection>& detections, std::vector<Detection>* people,

@@ -41,10 +41,13 @@ using Queue = internal::BoundedQueue<FrameWork>;
 class Clock {
  public:
   explicit Clock(std::map<std::string, double>* totals) : totals_(totals) {}
-  Status Time(Stage& stage, FrameWork& work) {
+  // ms, when given, receives this call's time.
+  Status Time(Stage& stage, FrameWork& work, double* ms = nullptr) {
     const double t = MonotonicSeconds();
     Status s = stage.Process(work);
-    (*totals_)[std::string(stage.Name())] += 1000.0 * (MonotonicSeconds() - t);
+    const double elapsed_ms = 1000.0 * (MonotonicSeconds() - t);
+    (*totals_)[std::string(stage.Name())] += elapsed_ms;
+    if (ms) *ms = elapsed_ms;
     return s;
   }
   void Add(const std::string& name, double since_s) {
@@ -131,15 +134,15 @@ Status RunOnlinePass(const OnlineStages& st, const OnlinePassOptions& options, c
     report->last_ms = work.frame.time_ms;
     st.policy->PlanCalibration(&work);
     const double main_start_s = MonotonicSeconds();
-    std::string slowest;
+    std::string_view slowest;
     double slowest_ms = 0;
     for (Stage* s : st.stages) {
       if (work.cut) s->OnCut();
-      const double t = MonotonicSeconds();
-      TL_RETURN_IF_ERROR(main_clock.Time(*s, work));
-      if (const double ms = 1000.0 * (MonotonicSeconds() - t); ms > slowest_ms) {
+      double ms = 0;
+      TL_RETURN_IF_ERROR(main_clock.Time(*s, work, &ms));
+      if (ms > slowest_ms) {
         slowest_ms = ms;
-        slowest = std::string(s->Name());
+        slowest = s->Name();
       }
     }
     st.policy->ObserveCalibration(work);
