@@ -57,6 +57,8 @@ int RunTrack(const std::vector<std::string>& args) {
                    "Kalman: interval at which the ByteTrack noise weights hold, ms [33.33]");
   parser.AddDouble("cmc-downscale", &options.camera_motion.downscale,
                    "camera motion: shrink frames by this factor first [2]");
+  parser.AddInt("cmc-max-width", &options.camera_motion.max_width_px,
+                "camera motion: shrink further to at most this width, px (0: no cap) [640]");
   byte.fuse_score = true;
   int exit_code = kExitOk;
   if (!ParseFlagsOrExit(parser, args, &exit_code)) return exit_code;

@@ -48,17 +48,41 @@ cv::Rect SearchRect(const Box& b, cv::Size size) {
 
 }  // namespace
 
+std::vector<cv::Mat> CarryPyramid(const cv::Mat& gray, const CarryStageOptions& options) {
+  std::vector<cv::Mat> pyramid;
+  if (gray.empty()) return pyramid;
+  // With the derivatives: the forward pass needs them on the previous
+  // frame, the backward pass on this one.
+  cv::buildOpticalFlowPyramid(gray, pyramid, cv::Size(options.window_px, options.window_px),
+                              options.pyramid_levels, /*withDerivatives=*/true);
+  return pyramid;
+}
+
 std::vector<Detection> CarryBoxes(const cv::Mat& previous_gray, const cv::Mat& gray,
                                   const std::vector<Detection>& people,
                                   const CarryStageOptions& options) {
+  if (previous_gray.empty() || gray.empty() || previous_gray.size() != gray.size()) return {};
+  return CarryBoxes(previous_gray, CarryPyramid(previous_gray, options), CarryPyramid(gray, options),
+                    people, options);
+}
+
+std::vector<Detection> CarryBoxes(const cv::Mat& previous_gray,
+                                  const std::vector<cv::Mat>& previous_pyramid,
+                                  const std::vector<cv::Mat>& pyramid,
+                                  const std::vector<Detection>& people,
+                                  const CarryStageOptions& options) {
   std::vector<Detection> out;
-  if (previous_gray.empty() || gray.empty() || previous_gray.size() != gray.size()) return out;
+  if (previous_gray.empty() || previous_pyramid.empty() || pyramid.empty() ||
+      previous_pyramid[0].size() != pyramid[0].size() ||
+      previous_gray.size() != previous_pyramid[0].size())
+    return out;
+  const cv::Size size = previous_gray.size();
   std::vector<cv::Point2f> from;
   std::vector<int> owner;
   for (size_t i = 0; i < people.size(); ++i) {
     const Box& b = people[i].box;
     if (b.h_px < options.min_box_height_px) continue;
-    const cv::Rect r = SearchRect(b, gray.size());
+    const cv::Rect r = SearchRect(b, size);
     if (r.width < 2 || r.height < 2) continue;
     std::vector<cv::Point2f> corners;
     cv::goodFeaturesToTrack(previous_gray(r), corners, options.points_per_box,
@@ -73,8 +97,9 @@ std::vector<Detection> CarryBoxes(const cv::Mat& previous_gray, const cv::Mat& g
   std::vector<cv::Point2f> to, back;
   std::vector<uchar> ok, ok_back;
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(previous_gray, gray, from, to, ok, err, window, options.pyramid_levels);
-  cv::calcOpticalFlowPyrLK(gray, previous_gray, to, back, ok_back, err, window,
+  cv::calcOpticalFlowPyrLK(previous_pyramid, pyramid, from, to, ok, err, window,
+                           options.pyramid_levels);
+  cv::calcOpticalFlowPyrLK(pyramid, previous_pyramid, to, back, ok_back, err, window,
                            options.pyramid_levels);
   std::vector<std::vector<double>> dx(people.size()), dy(people.size());
   for (size_t k = 0; k < from.size(); ++k) {
@@ -96,18 +121,29 @@ std::vector<Detection> CarryBoxes(const cv::Mat& previous_gray, const cv::Mat& g
 }
 
 Status CarryStage::Process(FrameWork& work) {
+  std::vector<cv::Mat> pyramid;
   if (!work.detected && !previous_people_.empty()) {
-    work.people = CarryBoxes(previous_gray_, work.Gray(), previous_people_, options_);
+    if (previous_pyramid_.empty()) previous_pyramid_ = CarryPyramid(previous_gray_, options_);
+    pyramid = CarryPyramid(work.Gray(), options_);
+    work.people = CarryBoxes(previous_gray_, previous_pyramid_, pyramid, previous_people_, options_);
     carried_ += static_cast<long long>(work.people.size());
     lost_ += static_cast<long long>(previous_people_.size() - work.people.size());
   }
   previous_people_ = work.people;
-  previous_gray_ = work.people.empty() ? cv::Mat() : work.Gray();
+  if (work.people.empty()) {
+    previous_gray_.release();
+    pyramid.clear();
+  } else {
+    previous_gray_ = work.Gray();
+  }
+  // A detected frame's pyramid is built when the next frame needs it.
+  previous_pyramid_ = std::move(pyramid);
   return OkStatus();
 }
 
 void CarryStage::OnCut() {
   previous_gray_.release();
+  previous_pyramid_.clear();
   previous_people_.clear();
 }
 
@@ -122,6 +158,7 @@ void CarryStage::SaveState(StateWriter& out) const {
 Status CarryStage::LoadState(StateReader& in) {
   in.Section("carry");
   in.Mat(&previous_gray_);
+  previous_pyramid_.clear();  // Rebuilt from previous_gray_ when needed.
   in.PodVector(&previous_people_);
   in.Pod(&carried_);
   in.Pod(&lost_);

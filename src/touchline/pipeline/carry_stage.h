@@ -56,6 +56,9 @@ class CarryStage : public Stage {
  private:
   CarryStageOptions options_;
   cv::Mat previous_gray_;
+  // Its LK pyramid (with derivatives), kept from the frame that carried so
+  // that each frame's pyramid is built once; empty after a detected frame.
+  std::vector<cv::Mat> previous_pyramid_;
   std::vector<Detection> previous_people_;
   long long carried_ = 0, lost_ = 0;
 };
@@ -65,5 +68,16 @@ class CarryStage : public Stage {
 std::vector<Detection> CarryBoxes(const cv::Mat& previous_gray, const cv::Mat& gray,
                                   const std::vector<Detection>& people,
                                   const CarryStageOptions& options);
+// The same with the two frames' LK pyramids given (CarryPyramid), so that a
+// video's frames each build theirs once; `previous_gray` is where the
+// corners are found. Empty or mismatched inputs carry nothing.
+std::vector<Detection> CarryBoxes(const cv::Mat& previous_gray,
+                                  const std::vector<cv::Mat>& previous_pyramid,
+                                  const std::vector<cv::Mat>& pyramid,
+                                  const std::vector<Detection>& people,
+                                  const CarryStageOptions& options);
+// The Lucas-Kanade pyramid of a grey frame, with derivatives, for the
+// window and levels of `options`.
+std::vector<cv::Mat> CarryPyramid(const cv::Mat& gray, const CarryStageOptions& options);
 
 }  // namespace touchline

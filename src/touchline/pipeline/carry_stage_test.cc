@@ -65,6 +65,48 @@ TEST(CarryStage, NominalBoxesFollowTheirPlayersAndAFlatBoxIsNotCarried) {
   EXPECT_TRUE(after_cut.people.empty());
 }
 
+// The stage keeps each carried frame's pyramid for the next one: over a run
+// of carried frames its boxes are exactly those of carrying each pair of
+// frames from scratch.
+TEST(CarryStage, ReusedPyramidsCarryExactlyAsFromScratch) {
+  cv::RNG rng(11);
+  std::vector<cv::Mat> patches;
+  for (int i = 0; i < 3; ++i) {
+    cv::Mat p(48, 20, CV_8UC3);
+    rng.fill(p, cv::RNG::UNIFORM, 0, 255);
+    cv::GaussianBlur(p, p, {3, 3}, 0.8);
+    patches.push_back(p);
+  }
+  std::vector<std::vector<cv::Point>> at;
+  for (int t = 0; t < 5; ++t)
+    at.push_back({{40 + 3 * t, 50 - t}, {150 - 2 * t, 90 + 2 * t}, {240 + t, 150}});
+  FrameWork first;
+  first.frame.image = Scene(at[0], patches);
+  first.detected = true;
+  for (const auto& p : at[0])
+    first.people.push_back({Box{double(p.x), double(p.y), 20, 48}, 0.9f, Role::kPerson, 0});
+  CarryStage stage(CarryStageOptions{});
+  ASSERT_TRUE(stage.Process(first));
+  std::vector<Detection> expected = first.people;
+  cv::Mat previous = Gray(first.frame.image);
+  for (int t = 1; t < 5; ++t) {
+    FrameWork next;
+    next.frame.image = Scene(at[t], patches);
+    ASSERT_TRUE(stage.Process(next));
+    const cv::Mat gray = Gray(next.frame.image);
+    expected = CarryBoxes(previous, gray, expected, CarryStageOptions{});
+    previous = gray;
+    ASSERT_EQ(next.people.size(), expected.size()) << t;
+    ASSERT_EQ(next.people.size(), 3u) << t;
+    for (size_t i = 0; i < expected.size(); ++i) {
+      EXPECT_EQ(next.people[i].box.x_px, expected[i].box.x_px) << t << " " << i;
+      EXPECT_EQ(next.people[i].box.y_px, expected[i].box.y_px) << t << " " << i;
+      EXPECT_NEAR(next.people[i].box.x_px, at[t][i].x, 0.25) << t << " " << i;
+      EXPECT_NEAR(next.people[i].box.y_px, at[t][i].y, 0.25) << t << " " << i;
+    }
+  }
+}
+
 TEST(CarryStage, InvalidInputNamesTheField) {
   CarryStageOptions o;
   o.min_points = 0;

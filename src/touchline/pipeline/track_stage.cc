@@ -35,7 +35,8 @@ Status TrackStage::Process(FrameWork& work) {
     // again from the next frame it sees (one frame without compensation).
     motion_.Reset();
   } else {
-    auto m = motion_.Process(frame.image, work.PeopleBoxes());
+    // The grey frame is shared with the carry stage (made once per frame).
+    auto m = motion_.Process(work.Gray(), work.PeopleBoxes());
     if (m && m->valid) work.camera_motion = m->image_from_previous;
   }
   TL_ASSIGN_OR_RETURN(auto states,

@@ -1,5 +1,6 @@
 #include "touchline/track/camera_motion.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -29,7 +30,7 @@ Result<cv::Mat> ShrunkGray(const cv::Mat& image, double downscale, std::string_v
 
 // Motion between already shrunk gray frames; boxes in full-resolution pixels.
 Result<CameraMotionEstimate> EstimateShrunk(const cv::Mat& prev, const cv::Mat& cur, const std::vector<Box>& boxes,
-                                            const CameraMotionOptions& o) {
+                                            const CameraMotionOptions& o, double factor) {
   if (prev.size() != cur.size()) {
     return InvalidArgument(fmt::format("camera motion: frame size changed from {}x{} to {}x{} (shrunk)", prev.cols,
                                        prev.rows, cur.cols, cur.rows));
@@ -40,7 +41,7 @@ Result<CameraMotionEstimate> EstimateShrunk(const cv::Mat& prev, const cv::Mat& 
   const int by = static_cast<int>(std::round(prev.rows * o.border_fraction));
   if (prev.cols - 2 * bx <= 0 || prev.rows - 2 * by <= 0) return est;
   mask(cv::Rect(bx, by, prev.cols - 2 * bx, prev.rows - 2 * by)).setTo(255);
-  const double s = 1.0 / o.downscale;
+  const double s = 1.0 / factor;
   for (const Box& b : boxes) {
     const double mx = b.w_px * o.box_margin, my = b.h_px * o.box_margin;
     cv::Rect r(static_cast<int>(std::floor((b.x_px - mx) * s)), static_cast<int>(std::floor((b.y_px - my) * s)),
@@ -72,19 +73,25 @@ Result<CameraMotionEstimate> EstimateShrunk(const cv::Mat& prev, const cv::Mat& 
   if (est.inliers < o.min_inliers) return est;
   // Shrinking is x_small = s x, so the full-resolution transform keeps the
   // linear part and scales the translation back up.
-  est.image_from_previous = cv::Matx23d(m.at<double>(0, 0), m.at<double>(0, 1), m.at<double>(0, 2) * o.downscale,
-                                        m.at<double>(1, 0), m.at<double>(1, 1), m.at<double>(1, 2) * o.downscale);
+  est.image_from_previous = cv::Matx23d(m.at<double>(0, 0), m.at<double>(0, 1), m.at<double>(0, 2) * factor,
+                                        m.at<double>(1, 0), m.at<double>(1, 1), m.at<double>(1, 2) * factor);
   est.valid = true;
   return est;
 }
 
 }  // namespace
 
+double CameraMotionDownscale(const CameraMotionOptions& options, int width) {
+  if (options.max_width_px <= 0 || width <= 0) return options.downscale;
+  return std::max(options.downscale, static_cast<double>(width) / options.max_width_px);
+}
+
 Status CameraMotionOptions::Validate() const {
   auto bad = [](std::string_view field, double v, std::string_view bound) {
     return InvalidArgument(fmt::format("camera motion option {} = {}: must be {}", field, v, bound));
   };
   if (!(downscale >= 1.0) || !std::isfinite(downscale)) return bad("downscale", downscale, ">= 1");
+  if (max_width_px < 0) return bad("max_width_px", max_width_px, ">= 0 (0: no cap)");
   if (max_corners < 1) return bad("max_corners", max_corners, ">= 1");
   if (!(quality_level > 0 && quality_level < 1)) return bad("quality_level", quality_level, "in (0, 1)");
   if (!(min_distance_px >= 0) || !std::isfinite(min_distance_px)) return bad("min_distance_px", min_distance_px, ">= 0");
@@ -105,10 +112,11 @@ Result<CameraMotionEstimate> EstimateCameraMotion(const cv::Mat& previous, const
     return InvalidArgument(fmt::format("camera motion: frame size changed from {}x{} to {}x{}", previous.cols,
                                        previous.rows, current.cols, current.rows));
   }
-  TL_ASSIGN_OR_RETURN(cv::Mat prev, ShrunkGray(previous, options.downscale, "previous"));
-  TL_ASSIGN_OR_RETURN(cv::Mat cur, ShrunkGray(current, options.downscale, "current"));
+  const double factor = CameraMotionDownscale(options, current.cols);
+  TL_ASSIGN_OR_RETURN(cv::Mat prev, ShrunkGray(previous, factor, "previous"));
+  TL_ASSIGN_OR_RETURN(cv::Mat cur, ShrunkGray(current, factor, "current"));
   try {
-    return EstimateShrunk(prev, cur, previous_boxes, options);
+    return EstimateShrunk(prev, cur, previous_boxes, options, factor);
   } catch (const cv::Exception& e) {
     return InternalError(fmt::format("camera motion: OpenCV: {}", e.what()));
   }
@@ -116,11 +124,12 @@ Result<CameraMotionEstimate> EstimateCameraMotion(const cv::Mat& previous, const
 
 Result<CameraMotionEstimate> CameraMotionTracker::Process(const cv::Mat& frame, const std::vector<Box>& boxes) {
   TL_RETURN_IF_ERROR(options_.Validate());
-  TL_ASSIGN_OR_RETURN(cv::Mat cur, ShrunkGray(frame, options_.downscale, "current"));
+  const double factor = CameraMotionDownscale(options_, frame.cols);
+  TL_ASSIGN_OR_RETURN(cv::Mat cur, ShrunkGray(frame, factor, "current"));
   CameraMotionEstimate est;
   if (!previous_.empty()) {
     try {
-      TL_ASSIGN_OR_RETURN(est, EstimateShrunk(previous_, cur, previous_boxes_, options_));
+      TL_ASSIGN_OR_RETURN(est, EstimateShrunk(previous_, cur, previous_boxes_, options_, factor));
     } catch (const cv::Exception& e) {
       return InternalError(fmt::format("camera motion: OpenCV: {}", e.what()));
     }

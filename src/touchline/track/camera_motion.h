@@ -22,6 +22,10 @@ struct CameraMotionOptions {
   // Images are shrunk by this factor before feature tracking (BoT-SORT: 2),
   // which is faster and ignores pixel-level noise.
   double downscale = 2.0;
+  // ... and further when the frame is wider than this after it (0: no cap):
+  // the motion of the whole image needs no more pixels at 1080p than at
+  // 720p, and corner finding and flow cost grow with the area.
+  int max_width_px = 640;
   // Corners per frame (BoT-SORT: 1000).
   int max_corners = 1000;
   // Shi-Tomasi quality relative to the best corner (BoT-SORT: 0.01).
@@ -39,6 +43,10 @@ struct CameraMotionOptions {
   int min_inliers = 12;
   Status Validate() const;
 };
+
+// The factor a frame `width` px wide is shrunk by: downscale, or more to
+// bring it to max_width_px.
+double CameraMotionDownscale(const CameraMotionOptions& options, int width);
 
 // Motion between two consecutive frames.
 struct CameraMotionEstimate {

@@ -47,6 +47,31 @@ TEST(CameraMotion, NominalRecoversPanRotationAndZoom) {
   }
 }
 
+// A 1080p frame is worked at max_width_px (640: shrunk 3x, not 2x); the
+// motion it gives is the full-resolution one, as without the cap.
+TEST(CameraMotion, NominalWideFrameIsWorkedAtTheCappedWidth) {
+  EXPECT_DOUBLE_EQ(CameraMotionDownscale(CameraMotionOptions{}, 1920), 3.0);
+  EXPECT_DOUBLE_EQ(CameraMotionDownscale(CameraMotionOptions{}, 848), 2.0);  // The DFL clip.
+  CameraMotionOptions uncapped;
+  uncapped.max_width_px = 0;
+  EXPECT_DOUBLE_EQ(CameraMotionDownscale(uncapped, 1920), 2.0);
+  const cv::Mat prev = Texture(1920, 1080, 5);
+  const double th = 0.004, s = 1.005;
+  const cv::Matx23d truth(s * std::cos(th), -s * std::sin(th), -21.0, s * std::sin(th), s * std::cos(th), 9.0);
+  const cv::Mat cur = Warp(prev, truth);
+  for (const CameraMotionOptions& o : {CameraMotionOptions{}, uncapped}) {
+    auto est = EstimateCameraMotion(prev, cur, {}, o);
+    ASSERT_TRUE(est) << est.error().ToString();
+    ASSERT_TRUE(est->valid);
+    for (cv::Point2d p : {cv::Point2d(0, 0), cv::Point2d(1920, 0), cv::Point2d(0, 1080), cv::Point2d(1920, 1080)}) {
+      const cv::Vec3d hp(p.x, p.y, 1);
+      const cv::Vec2d a = truth * hp, b = est->image_from_previous * hp;
+      EXPECT_NEAR(a[0], b[0], 1.0) << o.max_width_px;
+      EXPECT_NEAR(a[1], b[1], 1.0) << o.max_width_px;
+    }
+  }
+}
+
 TEST(CameraMotion, NominalMovingObjectsAreMaskedOut) {
   // The background pans 10 px right while a large textured "player" region
   // moves 40 px left. With the player's box masked the pan is recovered.
@@ -148,6 +173,11 @@ TEST(CameraMotion, InvalidInput) {
   auto bad = EstimateCameraMotion(a, a, {}, o);
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("downscale"), std::string::npos);
+  o = {};
+  o.max_width_px = -1;
+  auto bad_width = EstimateCameraMotion(a, a, {}, o);
+  ASSERT_FALSE(bad_width);
+  EXPECT_NE(bad_width.error().message.find("max_width_px"), std::string::npos);
 }
 
 }  // namespace
