@@ -53,23 +53,26 @@ struct ImageCalibrationOptions {
   double inlier_threshold_px = 15.0;
   int min_inliers = 5;
   // And at least this share of the landmarks found must be inliers.
-  double min_inlier_share = 0.5;
+  double min_inlier_share = 0.6;
   // With at least this many inliers the landmarks alone are accepted when
   // the lines confirm the fit only loosely (precision within 2 x band_px at
   // least min_strong_precision_wide): worn or shadowed paint.
-  int min_strong_inliers = 12;
-  double min_strong_precision_wide = 0.2;
+  int min_strong_inliers = 8;
+  double min_strong_precision_wide = 0.1;
   // Lines: detected and the polish run on the frame scaled to this width.
   int working_width_px = 960;
   // Chamfer polish gates (px at the working width), widest first.
   std::vector<double> refine_gates_px = {8.0, 5.0, 3.0};
   // Alignment band (px at the working width) and the acceptance thresholds.
-  // The acceptance thresholds (min_inliers, min_inlier_share,
-  // min_precision, min_supported_markings, min_strong_*) were chosen on the
-  // pitch-keypoints train split (the largest set accepted with >= 97 % of
-  // the accepted images correct; bench/RESULTS.md), not on valid.
+  // The acceptance thresholds (min_inlier_share, min_precision,
+  // min_supported_markings, min_strong_*; min_inliers kept >= 5 so that a
+  // fit has a redundant point) were chosen for the shipped landmark model
+  // on the pitch-keypoints train split by
+  // train/pitch_landmarks/choose_acceptance.py (the largest set accepted
+  // with >= 97 % of the accepted images correct; bench/RESULTS.md), not on
+  // valid.
   double band_px = 2.0;
-  double min_precision = 0.3;
+  double min_precision = 0.2;
   int min_supported_markings = 2;
   int min_marking_support = 5;
   // The line search (fallback, and the shape filter of the line pixels).
