@@ -325,8 +325,12 @@ Status RunOnline(const AnalyzeOptions& o, const StopFlag* stop, const ResumePoin
   if (realtime) {
     // Before the first frame arrives: a live feed must not see the
     // detectors' first, slow forward passes as a stall (detect_stage.h).
-    TL_RETURN_IF_ERROR(detect->WarmUp(cv::Size(info.width_px, info.height_px)));
+    const cv::Size frame_size(info.width_px, info.height_px);
+    TL_RETURN_IF_ERROR(detect->WarmUp(frame_size));
     team.WarmUp();
+    carry.WarmUp(frame_size);
+    TL_RETURN_IF_ERROR(track->WarmUp(frame_size));
+    if (o.auto_calibration) TL_RETURN_IF_ERROR(calibrate.WarmUp(frame_size));
     if (ball_window) TL_RETURN_IF_ERROR(WarmUpDetector(*ball_window, ball_window->InputSize()));
   }
   TL_ASSIGN_OR_RETURN(auto ball_tracker,

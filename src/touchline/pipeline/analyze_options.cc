@@ -34,6 +34,13 @@ void AnalyzeOptions::ApplyModeDefaults() {
   }
   if (detection_hz < 0) detection_hz = 10.0;
   if (line_refine_interval_frames == 0) line_refine_interval_frames = 5;
+  // Real time: the landmark model alone. The line search is about a second
+  // of both cores' time; in the background thread it still stalls the live
+  // frames, because OpenCV runs its parallel loops on a shared worker pool
+  // that the thread's lower priority does not reach (bench/RESULTS.md).
+  if (auto_calibration_interval_frames == 0)
+    auto_calibration_interval_frames = mode == AnalyzeMode::kRealTime ? 25 : 12;
+  if (line_search_every_tries == -1) line_search_every_tries = mode == AnalyzeMode::kRealTime ? 0 : 10;
   detector.model_path = model;
   detector.input_width_px = input_width_px;
   detector.input_height_px = input_height_px;
@@ -89,11 +96,13 @@ Status AnalyzeOptions::Validate() const {
     }
     TL_RETURN_IF_ERROR(pose_stage.Validate());
   }
-  if (auto_calibration_interval_frames < 1) {
-    return InvalidArgument("analyze: auto_calibration_interval_frames must be >= 1");
+  if (auto_calibration_interval_frames < 0) {
+    return InvalidArgument(
+        "analyze: auto_calibration_interval_frames must be >= 1 (0: the mode's default)");
   }
-  if (line_search_every_tries < 1) {
-    return InvalidArgument("analyze: line_search_every_tries must be >= 1");
+  if (line_search_every_tries < -1) {
+    return InvalidArgument(
+        "analyze: line_search_every_tries must be >= 0 (0: never; -1: the mode's default)");
   }
   TL_RETURN_IF_ERROR(line_calibration.Validate());
   // Negative detection_hz and line_refine_interval_frames 0 mean the mode's

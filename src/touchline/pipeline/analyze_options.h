@@ -56,15 +56,23 @@ struct AnalyzeOptions {
   std::string calibration;
   // While the clip is uncalibrated (no --calibration, after a camera cut
   // that re-anchoring on the last homography could not bridge, or after the
-  // calibration was lost), calibrate from the pitch lines alone
-  // (calib/line_calibration.h), at most once every
-  // auto_calibration_interval_frames frames (each try costs about a second
-  // on a CPU). Off: frames stay uncalibrated until a given calibration.
+  // calibration was lost), calibrate from the image alone (the landmark
+  // model, backed by the line search: calib/image_calibration.h), right
+  // after a cut and otherwise at most once every
+  // auto_calibration_interval_frames frames. Off: frames stay uncalibrated
+  // until a given calibration. Interval 0: the mode's default
+  // (ApplyModeDefaults): 12 post-match; 25 in real time, where a model try
+  // (about 50 ms of both cores) on a view that cannot be calibrated would
+  // otherwise take a tenth of the machine from the live frames.
   bool auto_calibration = true;
-  int auto_calibration_interval_frames = 12;
+  int auto_calibration_interval_frames = 0;
   // The line search backs up the landmark model on a shot's first try and
-  // every this-many-th failed try (frame_policy.h).
-  int line_search_every_tries = 4;
+  // every this-many-th failed try (frame_policy.h); 0: never. -1: the
+  // mode's default (ApplyModeDefaults): 10 post-match, 0 in real time. With
+  // the 160-epoch landmark model the line search accepted no image the
+  // model refused on pitch-keypoints valid or players-on-pitch
+  // (bench/RESULTS.md), at ten times its cost: rarely.
+  int line_search_every_tries = -1;
   LineCalibrationOptions line_calibration;
   // Detector model; empty = DefaultDetectorModel() (detect/detector.h: the
   // soccer-trained YOLOX-nano in models/, card beside it).

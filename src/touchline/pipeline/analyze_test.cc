@@ -333,6 +333,39 @@ TEST(RunAnalyze, InvalidInput) {
   EXPECT_NE(RunAnalyze(o).error().message.find("--out"), std::string::npos);
 }
 
+// The calibration retry policy's mode defaults (doc/formats.md): post-match
+// tries every 12 frames with the line search on the first and every 10th
+// failed try; real time every 25 frames with the landmark model alone. A
+// value given in the config is kept.
+TEST(AnalyzeConfig, CalibrationRetryDefaultsDependOnTheMode) {
+  AnalyzeOptions post;
+  post.ApplyModeDefaults();
+  EXPECT_EQ(post.auto_calibration_interval_frames, 12);
+  EXPECT_EQ(post.line_search_every_tries, 10);
+  AnalyzeOptions live;
+  live.mode = AnalyzeMode::kRealTime;
+  live.ApplyModeDefaults();
+  EXPECT_EQ(live.auto_calibration_interval_frames, 25);
+  EXPECT_EQ(live.line_search_every_tries, 0);
+  const auto dir = testing::TempDir();
+  ASSERT_TRUE(WriteFileAtomic(dir / "c.json", R"({"mode": "realtime", "line_search_every_tries": 3,
+                                                  "auto_calibration_interval_frames": 6})"));
+  AnalyzeOptions given;
+  ASSERT_TRUE(LoadAnalyzeConfig((dir / "c.json").string(), &given));
+  given.ApplyModeDefaults();
+  EXPECT_EQ(given.line_search_every_tries, 3);
+  EXPECT_EQ(given.auto_calibration_interval_frames, 6);
+  ASSERT_TRUE(WriteFileAtomic(dir / "bad.json", R"({"line_search_every_tries": -2})"));
+  AnalyzeOptions bad;
+  bad.video = "v.mp4";
+  bad.out_dir = "out";
+  ASSERT_TRUE(LoadAnalyzeConfig((dir / "bad.json").string(), &bad));
+  bad.ApplyModeDefaults();
+  const Status s = bad.Validate();
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("line_search_every_tries"), std::string::npos);
+}
+
 TEST(AnalyzeConfig, InvalidInput) {
   const auto dir = testing::TempDir();
   AnalyzeOptions o;

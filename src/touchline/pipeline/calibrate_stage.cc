@@ -116,6 +116,14 @@ Result<ImageCalibration> CalibrateImage(const cv::Mat& image, long long frame,
 
 }  // namespace
 
+Status CalibrateStage::WarmUp(cv::Size frame_size) const {
+  if (frame_size.width < 64 || frame_size.height < 64) return OkStatus();
+  auto found = CalibrateImage(WarmUpFrame(frame_size), -1, pitch_, {}, options_.line_calibration,
+                              /*line_search=*/false);
+  if (!found && found.error().code != ErrorCode::kNotFound) return std::unexpected(found.error());
+  return OkStatus();
+}
+
 Result<ImageCalibration> CalibrateStage::CalibrateFromPitchLines(const FrameWork& work,
                                                                  const std::vector<Box>& people) {
   return CalibrateImage(work.frame.image, work.frame.index, pitch_, people,

@@ -71,6 +71,13 @@ class CalibrateStage : public Stage {
   // A background calibration still running belongs to the previous shot:
   // its result is dropped.
   void OnCut() override;
+  // Runs the calibration from the image once (landmark model, no line
+  // search) on a frame of this size (WarmUpFrame), which loads the model
+  // and pays OpenCV's first forward pass before the live feed starts; the
+  // stage's state and counts are left as they are. An error only when
+  // the model cannot be loaded or run (a refused calibration is the
+  // expected outcome).
+  Status WarmUp(cv::Size frame_size) const;
 
   // Calibrations from the image tried (in the background: started) and
   // accepted.

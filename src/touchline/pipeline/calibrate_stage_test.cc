@@ -241,5 +241,30 @@ TEST(CalibrateStage, BackgroundCalibrationInRealTimeNeverWaitsAndACutDropsIt) {
   EXPECT_EQ(stage.line_tries(), 2);
 }
 
+// The warm-up (real time, before the feed) loads the landmark model and
+// runs it once; it counts no try and leaves the stage uncalibrated, and the
+// stage then calibrates a view as a fresh one does.
+TEST(CalibrateStage, WarmUpCountsNoTryAndChangesNoCalibration) {
+  const cv::Mat texture = MakePitchTexture(DefaultPitchModel());
+  const cv::Mat still = RenderPitchView(texture, DefaultPitchModel(), CentreView(0), kWide);
+  CalibrateStageOptions o;
+  CalibrateStage fresh(DefaultPitchModel(), std::nullopt, o), warmed(DefaultPitchModel(), std::nullopt, o);
+  ASSERT_TRUE(warmed.WarmUp(kWide));
+  EXPECT_EQ(warmed.line_tries(), 0);
+  EXPECT_EQ(warmed.calibrated_frames(), 0);
+  std::vector<FrameWork> out;
+  for (CalibrateStage* stage : {&fresh, &warmed}) {
+    FrameWork w;
+    w.frame.image = still;
+    w.plan.try_lines = true;
+    w.plan.line_search = true;
+    ASSERT_TRUE(stage->Process(w));
+    out.push_back(std::move(w));
+  }
+  ASSERT_TRUE(out[0].homography && out[1].homography);
+  EXPECT_EQ(out[0].homography->image_from_pitch, out[1].homography->image_from_pitch);
+  EXPECT_EQ(warmed.line_tries(), 1);
+}
+
 }  // namespace
 }  // namespace touchline

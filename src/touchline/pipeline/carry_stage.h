@@ -47,6 +47,9 @@ class CarryStage : public Stage {
   Status Process(FrameWork& work) override;
   // Forgets the previous frame: nothing is carried across a cut.
   void OnCut() override;
+  // Carries a box between two frames of this size (WarmUpFrame) without
+  // touching the stage's state.
+  void WarmUp(cv::Size frame_size) const;
   long long carried_boxes() const { return carried_; }
   long long lost_boxes() const { return lost_; }
   // The stage's state for a checkpoint (math/state_io.h; analyze --resume).

@@ -107,6 +107,33 @@ TEST(CarryStage, ReusedPyramidsCarryExactlyAsFromScratch) {
   }
 }
 
+TEST(CarryStage, WarmUpLeavesTheStageAsItWas) {
+  cv::RNG rng(3);
+  cv::Mat patch(40, 16, CV_8UC3);
+  rng.fill(patch, cv::RNG::UNIFORM, 0, 255);
+  CarryStage fresh(CarryStageOptions{}), warmed(CarryStageOptions{});
+  warmed.WarmUp(cv::Size(320, 240));
+  warmed.WarmUp(cv::Size(10, 10));  // Too small to carry anything: nothing done.
+  for (CarryStage* stage : {&fresh, &warmed}) {
+    FrameWork detected;
+    detected.frame.image = Scene({{60, 50}}, {patch});
+    detected.detected = true;
+    detected.people.push_back({Box{60, 50, 16, 40}, 0.9f, Role::kPerson, 0});
+    ASSERT_TRUE(stage->Process(detected));
+  }
+  FrameWork a, b;
+  a.frame.image = Scene({{62, 51}}, {patch});
+  b.frame.image = a.frame.image.clone();
+  ASSERT_TRUE(fresh.Process(a));
+  ASSERT_TRUE(warmed.Process(b));
+  ASSERT_EQ(a.people.size(), 1u);
+  ASSERT_EQ(b.people.size(), 1u);
+  EXPECT_EQ(a.people[0].box.x_px, b.people[0].box.x_px);
+  EXPECT_EQ(a.people[0].box.y_px, b.people[0].box.y_px);
+  EXPECT_EQ(warmed.carried_boxes(), 1);
+  EXPECT_EQ(warmed.lost_boxes(), 0);
+}
+
 TEST(CarryStage, InvalidInputNamesTheField) {
   CarryStageOptions o;
   o.min_points = 0;

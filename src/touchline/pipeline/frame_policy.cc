@@ -14,8 +14,8 @@ Status FramePolicyOptions::Validate() const {
   if (auto_calibration_interval_frames < 1) {
     return InvalidArgument("analyze: auto_calibration_interval_frames must be >= 1");
   }
-  if (line_search_every_tries < 1) {
-    return InvalidArgument("analyze: line_search_every_tries must be >= 1");
+  if (line_search_every_tries < 0) {
+    return InvalidArgument("analyze: line_search_every_tries must be >= 0 (0: never)");
   }
   if (max_misaligned_frames < 1)
     return InvalidArgument("analyze: max_misaligned_frames must be >= 1");
@@ -63,7 +63,8 @@ void FramePolicy::PlanCalibration(FrameWork* work) {
                 (work->cut || frames_since_lines_ < 0 ||
                  frames_since_lines_ >= options_.auto_calibration_interval_frames);
   p.lines_first = work->cut;
-  p.line_search = failed_tries_ % options_.line_search_every_tries == 0;
+  p.line_search = options_.line_search_every_tries > 0 &&
+                  failed_tries_ % options_.line_search_every_tries == 0;
 }
 
 void FramePolicy::ObserveCalibration(const FrameWork& work) {

@@ -22,7 +22,7 @@
 //    A try is the landmark model, backed by the line search on the shot's
 //    first try and every line_search_every_tries-th failed one after it (the
 //    line search costs up to a second a try; views it cannot calibrate, such
-//    as close-ups, would otherwise cost that every half second).
+//    as close-ups, would otherwise cost that every half second); 0: never.
 //  - What a cut resets (each stage's OnCut): the player tracker and its
 //    per-track speed state, the camera-motion and flow state, the pitch
 //    calibration, the ball track, the annotated video's trails; the next
@@ -52,7 +52,7 @@ struct FramePolicyOptions {
   // While a shot stays uncalibrated, the line search backs up the landmark
   // model on the shot's first try and then on every this-many-th failed try
   // (1: every try); the other tries use the model alone.
-  int line_search_every_tries = 4;
+  int line_search_every_tries = 10;  // 0: never.
   // A second at 25 fps of bad alignment: stop trusting the calibration.
   int max_misaligned_frames = 25;
   // Anchor the first frame on a given calibration.

@@ -148,6 +148,7 @@ TEST(FramePolicy, AfterACutTheLinesComeFirstAndAreDueAtOnce) {
 TEST(FramePolicy, TheLineSearchBacksUpTheModelOnTheFirstAndEveryFourthFailedTry) {
   FramePolicyOptions o;
   o.auto_calibration_interval_frames = 1;  // A try every other frame.
+  o.line_search_every_tries = 4;
   FramePolicy policy(o);
   std::vector<bool> search;
   int frame = 0;
@@ -183,6 +184,17 @@ TEST(FramePolicy, TheLineSearchBacksUpTheModelOnTheFirstAndEveryFourthFailedTry)
   try_once(false, false);  // The count starts again.
   EXPECT_EQ(search,
             (std::vector<bool>{true, false, false, false, true, false, true, false, false, true}));
+  // 0: the landmark model alone, never the line search (real time).
+  o.line_search_every_tries = 0;
+  FramePolicy never(o);
+  for (int i = 0; i < 3; ++i) {
+    FrameWork w = At(i, 25, /*cut=*/i > 0);
+    never.PlanCalibration(&w);
+    EXPECT_TRUE(w.plan.try_lines) << i;
+    EXPECT_FALSE(w.plan.line_search) << i;
+    w.calibration_step = CalibrationStep::kFromLines;
+    never.ObserveCalibration(w);
+  }
   o.line_search_every_tries = 1;
   FramePolicy every(o);
   for (int i = 0; i < 3; ++i) {
@@ -209,7 +221,7 @@ TEST(FramePolicy, InvalidInputNamesTheField) {
   o.max_misaligned_frames = 0;
   EXPECT_NE(o.Validate().error().message.find("max_misaligned_frames"), std::string::npos);
   o = {};
-  o.line_search_every_tries = 0;
+  o.line_search_every_tries = -1;
   EXPECT_NE(o.Validate().error().message.find("line_search_every_tries"), std::string::npos);
   EXPECT_TRUE(FramePolicyOptions{}.Validate());
 }

@@ -11,6 +11,14 @@ std::vector<Box> FrameWork::PeopleBoxes() const {
   return boxes;
 }
 
+cv::Mat WarmUpFrame(cv::Size size, int shift_px) {
+  cv::Mat noise(size.height, size.width + shift_px, CV_8UC3);
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(noise, noise, cv::Size(0, 0), 1.5);
+  return noise(cv::Rect(shift_px, 0, size.width, size.height)).clone();
+}
+
 const cv::Mat& FrameWork::Gray() {
   if (gray.empty() && !frame.image.empty()) cv::cvtColor(frame.image, gray, cv::COLOR_BGR2GRAY);
   return gray;

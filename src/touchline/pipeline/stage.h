@@ -101,6 +101,13 @@ struct FrameWork {
   const cv::Mat& Gray();
 };
 
+// A textured BGR frame (seeded blurred noise, `shift_px` to the right) for
+// the stages' warm-ups: real time runs each stage's OpenCV paths once on
+// frames of the video's size before the live feed starts, so that the
+// first frames do not pay OpenCV's first-call costs (buffers, thread pool,
+// network set-up) as a stall.
+cv::Mat WarmUpFrame(cv::Size size, int shift_px = 0);
+
 class Stage {
  public:
   virtual ~Stage() = default;

@@ -1,6 +1,7 @@
 #include "touchline/pipeline/track_stage.h"
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace touchline {
 
@@ -19,6 +20,19 @@ Result<std::unique_ptr<TrackStage>> TrackStage::Create(const TrackStageOptions& 
   std::unique_ptr<TrackStage> stage(new TrackStage(options));
   TL_ASSIGN_OR_RETURN(stage->tracker_, Tracker::Create(options.tracker));
   return stage;
+}
+
+Status TrackStage::WarmUp(cv::Size frame_size) const {
+  if (frame_size.width < 64 || frame_size.height < 64) return OkStatus();
+  cv::Mat a, b;
+  cv::cvtColor(WarmUpFrame(frame_size), a, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(WarmUpFrame(frame_size, 2), b, cv::COLOR_BGR2GRAY);
+  CameraMotionTracker motion(options_.camera_motion);
+  for (const cv::Mat* frame : {&a, &b}) {
+    auto estimate = motion.Process(*frame, {});
+    if (!estimate) return std::unexpected(estimate.error());
+  }
+  return OkStatus();
 }
 
 void TrackStage::OnCut() {

@@ -40,6 +40,10 @@ class TrackStage : public Stage {
   Status Process(FrameWork& work) override;
   // Forgets every track, the camera motion and the speeds; ids keep counting.
   void OnCut() override;
+  // Estimates the camera motion between two frames of this size
+  // (WarmUpFrame) with an estimator of its own: the stage's state is left
+  // as it is.
+  Status WarmUp(cv::Size frame_size) const;
   // The stage's state for a checkpoint (math/state_io.h; analyze --resume).
   void SaveState(StateWriter& out) const;
   Status LoadState(StateReader& in);

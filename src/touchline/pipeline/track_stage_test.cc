@@ -89,6 +89,26 @@ TEST(TrackStage, AJumpNoPlayerCanMakeDropsThePositionAndACutStartsNewTracks) {
   }
 }
 
+// Real time warms the stage up before the feed: its rows are then exactly
+// those of a fresh stage (the warm-up's estimator is its own).
+TEST(TrackStage, WarmUpLeavesTheRowsAsTheyWere) {
+  auto fresh = TrackStage::Create(TrackStageOptions{});
+  auto warmed = TrackStage::Create(TrackStageOptions{});
+  ASSERT_TRUE(fresh && warmed);
+  ASSERT_TRUE((*warmed)->WarmUp(kSize));
+  for (int f = 0; f < 6; ++f) {
+    FrameWork a = Frame(f, Camera()), b = Frame(f, Camera());
+    ASSERT_TRUE((*fresh)->Process(a));
+    ASSERT_TRUE((*warmed)->Process(b));
+    ASSERT_EQ(a.rows.size(), b.rows.size()) << f;
+    for (size_t r = 0; r < a.rows.size(); ++r) {
+      EXPECT_EQ(a.rows[r].track_id, b.rows[r].track_id);
+      EXPECT_EQ(a.rows[r].x_m, b.rows[r].x_m);
+      EXPECT_EQ(a.rows[r].box.x_px, b.rows[r].box.x_px);
+    }
+  }
+}
+
 TEST(TrackStage, InvalidInputNamesTheField) {
   TrackStageOptions o;
   o.max_player_speed_mps = 0;
