@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+
 #include <opencv2/imgproc.hpp>
 
 namespace touchline {
@@ -22,15 +24,21 @@ cv::Mat Gray(const cv::Mat& bgr) {
   return g;
 }
 
-TEST(CarryStage, NominalBoxesFollowTheirPlayersAndAFlatBoxIsNotCarried) {
-  cv::RNG rng(7);
+// `n` textured "players" of `size` (seeded noise, lightly blurred).
+std::vector<cv::Mat> Patches(std::uint64_t seed, int n, cv::Size size) {
+  cv::RNG rng(seed);
   std::vector<cv::Mat> patches;
-  for (int i = 0; i < 2; ++i) {
-    cv::Mat p(40, 16, CV_8UC3);
+  for (int i = 0; i < n; ++i) {
+    cv::Mat p(size, CV_8UC3);
     rng.fill(p, cv::RNG::UNIFORM, 0, 255);
     cv::GaussianBlur(p, p, {3, 3}, 0.8);
     patches.push_back(p);
   }
+  return patches;
+}
+
+TEST(CarryStage, NominalBoxesFollowTheirPlayersAndAFlatBoxIsNotCarried) {
+  const std::vector<cv::Mat> patches = Patches(7, 2, {16, 40});
   const std::vector<cv::Point> before = {{50, 60}, {200, 100}};
   const std::vector<cv::Point> after = {{53, 58}, {196, 101}};  // (+3, -2) and (-4, +1) px.
   FrameWork detected;
@@ -69,14 +77,7 @@ TEST(CarryStage, NominalBoxesFollowTheirPlayersAndAFlatBoxIsNotCarried) {
 // of carried frames its boxes are exactly those of carrying each pair of
 // frames from scratch.
 TEST(CarryStage, ReusedPyramidsCarryExactlyAsFromScratch) {
-  cv::RNG rng(11);
-  std::vector<cv::Mat> patches;
-  for (int i = 0; i < 3; ++i) {
-    cv::Mat p(48, 20, CV_8UC3);
-    rng.fill(p, cv::RNG::UNIFORM, 0, 255);
-    cv::GaussianBlur(p, p, {3, 3}, 0.8);
-    patches.push_back(p);
-  }
+  const std::vector<cv::Mat> patches = Patches(11, 3, {20, 48});
   std::vector<std::vector<cv::Point>> at;
   for (int t = 0; t < 5; ++t)
     at.push_back({{40 + 3 * t, 50 - t}, {150 - 2 * t, 90 + 2 * t}, {240 + t, 150}});
@@ -108,9 +109,7 @@ TEST(CarryStage, ReusedPyramidsCarryExactlyAsFromScratch) {
 }
 
 TEST(CarryStage, WarmUpLeavesTheStageAsItWas) {
-  cv::RNG rng(3);
-  cv::Mat patch(40, 16, CV_8UC3);
-  rng.fill(patch, cv::RNG::UNIFORM, 0, 255);
+  const cv::Mat patch = Patches(3, 1, {16, 40})[0];
   CarryStage fresh(CarryStageOptions{}), warmed(CarryStageOptions{});
   warmed.WarmUp(cv::Size(320, 240));
   warmed.WarmUp(cv::Size(10, 10));  // Too small to carry anything: nothing done.
