@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "touchline/exe/command.h"
+#include "touchline/util/allocator.h"
 #include "touchline/util/version.h"
 
 namespace {
@@ -41,6 +42,9 @@ void PrintHelp(std::ostream& os) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before any thread: frames' buffers are reused, not mapped afresh each
+  // frame (util/allocator.h).
+  touchline::KeepFrameMemoryForReuse();
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
     PrintHelp(std::cerr);

@@ -1,5 +1,5 @@
 touchline_add_library(NAME util
-  SOURCES status.cc log.cc paths.cc file.cc strings.cc csv.cc json.cc flags.cc random.cc version.cc
+  SOURCES allocator.cc status.cc log.cc paths.cc file.cc strings.cc csv.cc json.cc flags.cc random.cc version.cc
   DEPS nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 target_compile_definitions(touchline_util PRIVATE
   TOUCHLINE_DEFAULT_DATA_DIR="${TOUCHLINE_DEFAULT_SHARED_DIR}/data"
