@@ -143,9 +143,7 @@ Status CarryStage::Process(FrameWork& work) {
 
 void CarryStage::WarmUp(cv::Size frame_size) const {
   if (frame_size.width < 64 || frame_size.height < 64) return;
-  cv::Mat a, b;
-  cv::cvtColor(WarmUpFrame(frame_size), a, cv::COLOR_BGR2GRAY);
-  cv::cvtColor(WarmUpFrame(frame_size, 2), b, cv::COLOR_BGR2GRAY);
+  const cv::Mat a = WarmUpGray(frame_size), b = WarmUpGray(frame_size, 2);
   const double w = frame_size.width / 20.0, h = frame_size.height / 8.0;
   const Detection box{Box{frame_size.width / 2.0, frame_size.height / 2.0, w, h}, 0.9f,
                       Role::kPerson, 0};

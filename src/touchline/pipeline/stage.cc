@@ -19,6 +19,12 @@ cv::Mat WarmUpFrame(cv::Size size, int shift_px) {
   return noise(cv::Rect(shift_px, 0, size.width, size.height)).clone();
 }
 
+cv::Mat WarmUpGray(cv::Size size, int shift_px) {
+  cv::Mat gray;
+  cv::cvtColor(WarmUpFrame(size, shift_px), gray, cv::COLOR_BGR2GRAY);
+  return gray;
+}
+
 const cv::Mat& FrameWork::Gray() {
   if (gray.empty() && !frame.image.empty()) cv::cvtColor(frame.image, gray, cv::COLOR_BGR2GRAY);
   return gray;

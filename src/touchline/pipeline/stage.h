@@ -107,6 +107,8 @@ struct FrameWork {
 // first frames do not pay OpenCV's first-call costs (buffers, thread pool,
 // network set-up) as a stall.
 cv::Mat WarmUpFrame(cv::Size size, int shift_px = 0);
+// The same frame in grey.
+cv::Mat WarmUpGray(cv::Size size, int shift_px = 0);
 
 class Stage {
  public:

@@ -1,7 +1,6 @@
 #include "touchline/pipeline/track_stage.h"
 
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 
 namespace touchline {
 
@@ -24,9 +23,7 @@ Result<std::unique_ptr<TrackStage>> TrackStage::Create(const TrackStageOptions& 
 
 Status TrackStage::WarmUp(cv::Size frame_size) const {
   if (frame_size.width < 64 || frame_size.height < 64) return OkStatus();
-  cv::Mat a, b;
-  cv::cvtColor(WarmUpFrame(frame_size), a, cv::COLOR_BGR2GRAY);
-  cv::cvtColor(WarmUpFrame(frame_size, 2), b, cv::COLOR_BGR2GRAY);
+  const cv::Mat a = WarmUpGray(frame_size), b = WarmUpGray(frame_size, 2);
   CameraMotionTracker motion(options_.camera_motion);
   for (const cv::Mat* frame : {&a, &b}) {
     auto estimate = motion.Process(*frame, {});
