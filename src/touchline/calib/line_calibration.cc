@@ -40,6 +40,10 @@ Status LineCalibrationOptions::Validate() const {
   if (!(target_margin_m >= 0)) return InvalidArgument("line_calibration.target_margin_m must be >= 0");
   if (refine_candidates < 1) return InvalidArgument("line_calibration.refine_candidates must be >= 1");
   if (!(grid_tau_px > 0)) return InvalidArgument("line_calibration.grid_tau_px must be > 0");
+  if (grid_prefilter_keep < 0) {
+    return InvalidArgument("line_calibration.grid_prefilter_keep must be >= 0 (0: off)");
+  }
+  if (grid_prefilter_thin < 1) return InvalidArgument("line_calibration.grid_prefilter_thin must be >= 1");
   if (search_tau_px.empty()) return InvalidArgument("line_calibration.search_tau_px must not be empty");
   for (double t : search_tau_px) {
     if (!(t > 0)) return InvalidArgument("line_calibration.search_tau_px values must be > 0");
@@ -391,12 +395,46 @@ Result<LineCalibration> CalibrateFromLines(const cv::Mat& bgr, const PitchModel&
   }
   std::vector<Score> cell_scores(cells.size());
   std::vector<uchar> cell_valid(cells.size(), 0);
+  // The thinned pass (grid_prefilter_keep): the same distance map, fewer
+  // samples and pixels; it decides which cells the full pass scores.
+  const bool prefilter =
+      o.grid_prefilter_keep > 0 && o.grid_prefilter_thin > 1 &&
+      static_cast<size_t>(o.grid_prefilter_keep) < cells.size();
+  std::vector<uchar> rescore(cells.size(), 1);
+  if (prefilter) {
+    SearchData thin = data;
+    thin.samples.clear();
+    for (size_t i = 0; i < data.samples.size(); i += o.grid_prefilter_thin) thin.samples.push_back(data.samples[i]);
+    // Every thin-th pixel (the subset is in raster order when it was not
+    // shuffled, so a prefix would be the top of the frame only).
+    thin.line_pixels.clear();
+    for (size_t i = 0; i < data.line_pixels.size(); i += o.grid_prefilter_thin) {
+      thin.line_pixels.push_back(data.line_pixels[i]);
+    }
+    thin.min_in_image = std::max(1, data.min_in_image / o.grid_prefilter_thin);
+    std::vector<double> thin_f(cells.size(), -1.0);
+    cv::parallel_for_(cv::Range(0, static_cast<int>(cells.size())), [&](const cv::Range& range) {
+      for (int i = range.start; i < range.end; ++i) {
+        cv::Matx33d h;
+        if (!PoseMatrix(cells[i], data.size, &h)) continue;
+        thin_f[i] = Evaluate(thin, h, o.grid_tau_px).f;
+      }
+    });
+    std::vector<int> order(cells.size());
+    std::iota(order.begin(), order.end(), 0);
+    // Best first, ties by index: the kept set does not depend on threads.
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return thin_f[a] > thin_f[b]; });
+    std::fill(rescore.begin(), rescore.end(), 0);
+    for (int k = 0; k < o.grid_prefilter_keep; ++k) {
+      if (thin_f[order[k]] > 0) rescore[order[k]] = 1;
+    }
+  }
   cv::parallel_for_(cv::Range(0, static_cast<int>(cells.size())), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i) {
       cv::Matx33d h;
       if (!PoseMatrix(cells[i], data.size, &h)) continue;
       cell_valid[i] = 1;
-      cell_scores[i] = Evaluate(data, h, o.grid_tau_px);
+      if (rescore[i]) cell_scores[i] = Evaluate(data, h, o.grid_tau_px);
     }
   });
   std::vector<Candidate> grid;

@@ -69,6 +69,14 @@ struct LineCalibrationOptions {
   // Soft-score truncation (px at the working scale) for the grid and for
   // the pattern-search rounds.
   double grid_tau_px = 8.0;
+  // The coarse grid is first scored on a thinned set (every
+  // grid_prefilter_thin-th marking sample and line pixel); only the grid_prefilter_keep best
+  // cells of that pass are scored on the full set. The grid is about four
+  // fifths of the search's cost and nearly all of its cells put the
+  // markings on bare grass, so the thinned pass ranks them well enough;
+  // 0: score every cell on the full set.
+  int grid_prefilter_keep = 400;
+  int grid_prefilter_thin = 4;
   std::vector<double> search_tau_px = {6.0, 3.0};
   // Then the 8-parameter truncated-chamfer fit (RefineHomographyToLines) at
   // these gates (px at the working scale), widest first.

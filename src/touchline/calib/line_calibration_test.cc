@@ -125,6 +125,23 @@ TEST(LineCalibration, TwoCrossingLinesAreTooFewToFixTheView) {
   EXPECT_NE(calib.error().message.find("marking"), std::string::npos) << calib.error().message;
 }
 
+// The thinned first pass over the coarse grid (grid_prefilter_keep) only
+// decides which cells are scored in full: on every view the search ends on
+// the same homography as scoring all of them.
+TEST_P(LineCalibrationViews, ThePrefilteredGridFindsTheSameCameraAsTheFullGrid) {
+  const View v = GetParam();
+  const Homography truth = BroadcastHomography(v.camera, v.target, v.focal_px, kSize);
+  const cv::Mat frame = RenderPitchView(MakePitchTexture(DefaultPitchModel()), DefaultPitchModel(), truth, kSize);
+  LineCalibrationOptions full;
+  full.grid_prefilter_keep = 0;
+  auto thinned = CalibrateFromLines(frame, DefaultPitchModel());
+  auto every = CalibrateFromLines(frame, DefaultPitchModel(), {}, full);
+  ASSERT_TRUE(thinned && every);
+  EXPECT_LT(MeanMarkingPx(thinned->homography, every->homography), 0.01);
+  EXPECT_DOUBLE_EQ(thinned->precision, every->precision);
+  EXPECT_DOUBLE_EQ(thinned->recall, every->recall);
+}
+
 TEST(LineCalibration, EmptyFrameAndBadOptionsAreInvalidArguments) {
   auto empty = CalibrateFromLines(cv::Mat(), DefaultPitchModel());
   ASSERT_FALSE(empty);
@@ -136,6 +153,11 @@ TEST(LineCalibration, EmptyFrameAndBadOptionsAreInvalidArguments) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kInvalidArgument);
   EXPECT_NE(r.error().message.find("fov"), std::string::npos);
+  LineCalibrationOptions negative;
+  negative.grid_prefilter_keep = -1;
+  auto k = CalibrateFromLines(cv::Mat(kSize, CV_8UC3, cv::Scalar(0, 128, 0)), DefaultPitchModel(), {}, negative);
+  ASSERT_FALSE(k);
+  EXPECT_NE(k.error().message.find("grid_prefilter_keep"), std::string::npos);
 }
 
 }  // namespace

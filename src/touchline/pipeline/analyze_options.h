@@ -67,7 +67,7 @@ struct AnalyzeOptions {
   bool auto_calibration = true;
   int auto_calibration_interval_frames = 0;
   // The line search backs up the landmark model on a shot's first try and
-  // every this-many-th failed try (frame_policy.h); 0: never. -1: the
+  // after N, 3N, 7N, ... failed tries (N = this; frame_policy.h); 0: never. -1: the
   // mode's default (ApplyModeDefaults): 10 post-match, 0 in real time. With
   // the 160-epoch landmark model the line search accepted no image the
   // model refused on pitch-keypoints valid or players-on-pitch

@@ -63,8 +63,17 @@ void FramePolicy::PlanCalibration(FrameWork* work) {
                 (work->cut || frames_since_lines_ < 0 ||
                  frames_since_lines_ >= options_.auto_calibration_interval_frames);
   p.lines_first = work->cut;
-  p.line_search = options_.line_search_every_tries > 0 &&
-                  failed_tries_ % options_.line_search_every_tries == 0;
+  // The line search on failed tries 0, N, 3N, 7N, 15N, ... (N =
+  // line_search_every_tries): the gap doubles after each search that did
+  // not calibrate either, so a view that never calibrates (a fixed fish-eye
+  // camera, a long close-up) costs a few searches, not one every N tries
+  // for the whole match.
+  const int n = options_.line_search_every_tries;
+  p.line_search = false;
+  if (n > 0 && failed_tries_ % n == 0) {
+    const long long k = failed_tries_ / n + 1;
+    p.line_search = (k & (k - 1)) == 0;
+  }
 }
 
 void FramePolicy::ObserveCalibration(const FrameWork& work) {

@@ -20,9 +20,11 @@
 //    a cut the lines are tried before the last homography (which belongs to
 //    another view), after a loss within a shot the last homography first.
 //    A try is the landmark model, backed by the line search on the shot's
-//    first try and every line_search_every_tries-th failed one after it (the
-//    line search costs up to a second a try; views it cannot calibrate, such
-//    as close-ups, would otherwise cost that every half second); 0: never.
+//    first try and then after N, 3N, 7N, 15N, ... failed tries (N =
+//    line_search_every_tries; the gap doubles each time): the line search
+//    costs a few tenths of a second of both cores a try, and views it cannot
+//    calibrate, such as close-ups or a fixed fish-eye camera, would
+//    otherwise cost that every N tries for as long as they last; 0: never.
 //  - What a cut resets (each stage's OnCut): the player tracker and its
 //    per-track speed state, the camera-motion and flow state, the pitch
 //    calibration, the ball track, the annotated video's trails; the next
@@ -50,8 +52,8 @@ struct FramePolicyOptions {
   bool auto_calibration = true;
   int auto_calibration_interval_frames = 12;
   // While a shot stays uncalibrated, the line search backs up the landmark
-  // model on the shot's first try and then on every this-many-th failed try
-  // (1: every try); the other tries use the model alone.
+  // model on the shot's first try and then after N, 3N, 7N, ... failed
+  // tries (N = this; the gap doubles); the other tries use the model alone.
   int line_search_every_tries = 10;  // 0: never.
   // A second at 25 fps of bad alignment: stop trusting the calibration.
   int max_misaligned_frames = 25;

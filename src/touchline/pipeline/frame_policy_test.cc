@@ -143,9 +143,9 @@ TEST(FramePolicy, AfterACutTheLinesComeFirstAndAreDueAtOnce) {
 }
 
 // A shot the image calibration keeps failing on: every try runs the
-// landmark model, the line search only on the first and every 4th failed
-// try; a cut starts the count again, and so does a success.
-TEST(FramePolicy, TheLineSearchBacksUpTheModelOnTheFirstAndEveryFourthFailedTry) {
+// landmark model, the line search only on the first and after 4, 12, 28, ...
+// failed tries; a cut starts the count again, and so does a success.
+TEST(FramePolicy, TheLineSearchBacksUpTheModelOnTheFirstTryThenAtDoublingGaps) {
   FramePolicyOptions o;
   o.auto_calibration_interval_frames = 1;  // A try every other frame.
   o.line_search_every_tries = 4;
@@ -195,6 +195,28 @@ TEST(FramePolicy, TheLineSearchBacksUpTheModelOnTheFirstAndEveryFourthFailedTry)
     w.calibration_step = CalibrationStep::kFromLines;
     never.ObserveCalibration(w);
   }
+  // A shot that never calibrates: the gap doubles after each search (tries
+  // 0, 4, 12, 28 with N = 4), so a fixed camera the line search cannot read
+  // costs a handful of searches, not one every 4 tries all match long.
+  o.line_search_every_tries = 4;
+  FramePolicy doubling(o);
+  search.clear();
+  frame = 0;
+  std::vector<int> searched;
+  for (int i = 0; i < 40; ++i) {
+    FrameWork w = At(frame++, 25, /*cut=*/i == 0);
+    doubling.PlanCalibration(&w);
+    ASSERT_TRUE(w.plan.try_lines) << i;
+    if (w.plan.line_search) searched.push_back(i);
+    w.calibration_step = CalibrationStep::kFromLines;
+    w.calibration.valid = false;
+    doubling.ObserveCalibration(w);
+    FrameWork between = At(frame++, 25);  // interval 1: the next frame waits.
+    doubling.PlanCalibration(&between);
+    between.calibration_step = CalibrationStep::kLastFailed;
+    doubling.ObserveCalibration(between);
+  }
+  EXPECT_EQ(searched, (std::vector<int>{0, 4, 12, 28}));
   o.line_search_every_tries = 1;
   FramePolicy every(o);
   for (int i = 0; i < 3; ++i) {
