@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "touchline/metrics/position_eval.h"
 #include "touchline/testing/test_data.h"
+#include "touchline/util/file.h"
+#include "touchline/util/json.h"
 
 namespace touchline {
 namespace {
@@ -82,6 +86,57 @@ TEST(PositionEval, OneFrameEndToEnd) {
                           "recall", "error_m", "calibration_error_m", "held_out"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
+}
+
+// The label audit: a frame's labelled homography is checked against the
+// painted lines of its image. The real labels of the first frame lie on
+// them; the same frame with its labels moved 60 px to the right (as on the
+// players-on-pitch frames whose keypoints were placed off the lines) fails,
+// and the audited figures leave it out while the `all` ones keep it.
+TEST(PositionEval, TheLabelAuditCatchesLabelsOffThePaintedLines) {
+  const auto dataset = testing::RequireData("players-on-pitch");
+  const auto text = ReadFileToString(dataset / "players_on_pitch.json");
+  ASSERT_TRUE(text.has_value());
+  Json doc = Json::parse(*text);
+  Json good = doc["frames"][0];
+  good["image"] = (dataset / good["image"].get<std::string>()).string();
+  Json moved = good;
+  moved["frame"] = "moved";
+  for (int c = 0; c < 3; ++c) {
+    // image_from_pitch rows: x' = x + 40 w, y' = y + 40 w.
+    for (int row : {0, 1}) {
+      moved["image_from_pitch"][row][c] = good["image_from_pitch"][row][c].get<double>() +
+                                          40 * good["image_from_pitch"][2][c].get<double>();
+    }
+  }
+  Json out = doc;
+  out["frames"] = Json::array({good, moved});
+  const auto dir = std::filesystem::path(testing::TempDir()) / "label_audit";
+  std::filesystem::create_directories(dir);
+  ASSERT_TRUE(WriteFileAtomic(dir / "players_on_pitch.json", out.dump()));
+  PositionEvalOptions o;
+  o.calibration.method = ImageCalibrationMethod::kModel;
+  auto r = EvaluatePositions(dir, o);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  ASSERT_EQ(r->per_frame.size(), 2u);
+  EXPECT_GT(r->per_frame[0].label_line_precision, o.min_label_line_precision);
+  EXPECT_FALSE(r->per_frame[0].label_audit_failed);
+  EXPECT_LT(r->per_frame[1].label_line_precision, o.min_label_line_precision);
+  EXPECT_TRUE(r->per_frame[1].label_audit_failed);
+  EXPECT_EQ(r->label_audit_failed, std::vector<std::string>{"moved"});
+  EXPECT_EQ(r->all.frames, 2);
+  EXPECT_EQ(r->audited.frames, 1);
+  EXPECT_EQ(r->all.gt_players, 2 * r->audited.gt_players);
+  const auto j = r->ToJson(true);
+  EXPECT_TRUE(j.contains("audited") && j.contains("label_audit"));
+  EXPECT_TRUE(j["per_frame"][1]["label_audit_failed"].get<bool>());
+
+  // A label homography that is not 3x3 is a parse error naming the field.
+  out["frames"][1]["image_from_pitch"] = Json::array({1, 2, 3});
+  ASSERT_TRUE(WriteFileAtomic(dir / "players_on_pitch.json", out.dump()));
+  auto bad = EvaluatePositions(dir, o);
+  ASSERT_FALSE(bad.has_value());
+  EXPECT_NE(bad.error().message.find("image_from_pitch"), std::string::npos) << bad.error().message;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "touchline/calib/pitch_tracker.h"
 #include "touchline/math/linear_assignment.h"
 #include "touchline/util/file.h"
 #include "touchline/util/log.h"
@@ -21,6 +22,10 @@ namespace fs = std::filesystem;
 Status PositionEvalOptions::Validate() const {
   if (!(gate_m > 0)) return InvalidArgument("eval positions: --gate-m must be > 0");
   if (!(wrong_median_m > 0)) return InvalidArgument("eval positions: wrong_median_m must be > 0");
+  if (!(label_band_px > 0)) return InvalidArgument("eval positions: label_band_px must be > 0");
+  if (!(min_label_line_precision >= 0 && min_label_line_precision <= 1)) {
+    return InvalidArgument("eval positions: min_label_line_precision must be in [0, 1]");
+  }
   if (max_frames < 0) return InvalidArgument("eval positions: --max-frames must be >= 0");
   return calibration.Validate();
 }
@@ -51,6 +56,30 @@ struct Accumulator {
     s.calibration_error_m = Summarise(calib_err);
   }
 };
+
+// The labels' own homography (image_from_pitch, 3x3 rows) of a frame.
+Result<Homography> LabelHomography(const Json& f, const std::string& where) {
+  if (!f.contains("image_from_pitch") || !f["image_from_pitch"].is_array() ||
+      f["image_from_pitch"].size() != 3) {
+    return ParseError(fmt::format("{}: needs 'image_from_pitch' (3 rows of 3 numbers)", where));
+  }
+  cv::Matx33d h;
+  for (int r = 0; r < 3; ++r) {
+    const Json& row = f["image_from_pitch"][r];
+    if (!row.is_array() || row.size() != 3) {
+      return ParseError(fmt::format("{}: 'image_from_pitch' row {} is not 3 numbers", where, r));
+    }
+    for (int c = 0; c < 3; ++c) {
+      if (!row[c].is_number()) {
+        return ParseError(fmt::format("{}: 'image_from_pitch' row {} is not 3 numbers", where, r));
+      }
+      h(r, c) = row[c].get<double>();
+    }
+  }
+  auto hom = Homography::FromImageFromPitch(h);
+  if (!hom) return ParseError(fmt::format("{}: 'image_from_pitch' is singular", where));
+  return *hom;
+}
 
 Result<double> NumberField(const Json& j, const char* key, const std::string& where) {
   if (!j.contains(key) || !j[key].is_number()) {
@@ -100,7 +129,9 @@ Result<PositionEvalReport> EvaluatePositions(const fs::path& dataset_dir,
   r.dataset = dataset_dir.string();
   r.gate_m = o.gate_m;
   r.method = o.calibration.method;
-  Accumulator all, held;
+  r.label_band_px = o.label_band_px;
+  r.min_label_line_precision = o.min_label_line_precision;
+  Accumulator all, held, audited, audited_held;
   const auto& frames = doc["frames"];
   const int n = o.max_frames ? std::min<int>(o.max_frames, static_cast<int>(frames.size()))
                              : static_cast<int>(frames.size());
@@ -154,8 +185,26 @@ Result<PositionEvalReport> EvaluatePositions(const fs::path& dataset_dir,
     fr.ms_calibrate = Ms(t0);
     ms_cal += fr.ms_calibrate;
     ms_det += fr.ms_detect;
-    for (Accumulator* acc : {&all, fr.held_out ? &held : nullptr}) {
-      if (!acc) continue;
+    // The label audit: the labels' homography against the image's lines.
+    {
+      TL_ASSIGN_OR_RETURN(Homography label_h, LabelHomography(f, where));
+      fr.label_fit_px = f.value("homography_rms_px", 0.0);
+      const cv::Mat line_mask = DetectPitchLinePixels(image, boxes);
+      fr.line_pixels = cv::countNonZero(line_mask);
+      const cv::Mat dist = LineDistanceMap(line_mask);
+      fr.label_line_precision =
+          AlignmentScore(dist, pitch, label_h, boxes, o.label_band_px).value_or(0.0);
+      fr.label_audit_failed = fr.label_line_precision < o.min_label_line_precision;
+      if (fr.label_audit_failed) r.label_audit_failed.push_back(fr.frame);
+    }
+    const auto accumulators = [&] {
+      std::vector<Accumulator*> out = {&all};
+      if (fr.held_out) out.push_back(&held);
+      if (!fr.label_audit_failed) out.push_back(&audited);
+      if (!fr.label_audit_failed && fr.held_out) out.push_back(&audited_held);
+      return out;
+    }();
+    for (Accumulator* acc : accumulators) {
       ++acc->s.frames;
       acc->s.gt_players += fr.gt_players;
     }
@@ -193,8 +242,7 @@ Result<PositionEvalReport> EvaluatePositions(const fs::path& dataset_dir,
         matched.push_back(cost.at(i, j));
     }
     fr.positioned = static_cast<int>(matched.size());
-    for (Accumulator* acc : {&all, fr.held_out ? &held : nullptr}) {
-      if (!acc) continue;
+    for (Accumulator* acc : accumulators) {
       ++acc->s.calibrated;
       acc->s.wrong_calibrations += fr.wrong;
       acc->s.positioned += fr.positioned;
@@ -203,10 +251,11 @@ Result<PositionEvalReport> EvaluatePositions(const fs::path& dataset_dir,
     }
     r.per_frame.push_back(std::move(fr));
   }
-  all.Finish();
-  held.Finish();
+  for (Accumulator* acc : {&all, &held, &audited, &audited_held}) acc->Finish();
   r.all = all.s;
   r.held_out = held.s;
+  r.audited = audited.s;
+  r.audited_held_out = audited_held.s;
   r.ms_calibrate = n ? ms_cal / n : 0;
   r.ms_detect = n ? ms_det / n : 0;
   return r;
@@ -241,6 +290,13 @@ OrderedJson PositionEvalReport::ToJson(bool with_frames) const {
   j["ms_calibrate_per_frame"] = ms_calibrate;
   j["ms_detect_per_frame"] = ms_detect;
   j["held_out"] = held_out.ToJson();
+  OrderedJson audit;
+  audit["band_px"] = label_band_px;
+  audit["min_line_precision"] = min_label_line_precision;
+  audit["failed_frames"] = label_audit_failed;
+  j["label_audit"] = std::move(audit);
+  j["audited"] = audited.ToJson();
+  j["audited"]["held_out"] = audited_held_out.ToJson();
   if (with_frames) {
     OrderedJson list = OrderedJson::array();
     for (const auto& f : per_frame) {
@@ -254,6 +310,10 @@ OrderedJson PositionEvalReport::ToJson(bool with_frames) const {
       } else {
         e["error"] = f.error;
       }
+      e["label_fit_px"] = f.label_fit_px;
+      e["label_line_precision"] = f.label_line_precision;
+      e["label_audit_failed"] = f.label_audit_failed;
+      e["line_pixels"] = f.line_pixels;
       e["gt_players"] = f.gt_players;
       e["detections"] = f.detections;
       e["positioned"] = f.positioned;
