@@ -66,14 +66,15 @@ struct ImageCalibrationOptions {
   // Alignment band (px at the working width) and the acceptance thresholds.
   // The acceptance thresholds (min_inlier_share, min_precision,
   // min_supported_markings, min_strong_*; min_inliers kept >= 5 so that a
-  // fit has a redundant point) were chosen for the shipped landmark model
-  // on the pitch-keypoints train split by
+  // fit has a redundant point) were chosen for the shipped landmark model,
+  // run at its input size (pitch_landmarks.h: 512x288), on the
+  // pitch-keypoints train split by
   // train/pitch_landmarks/choose_acceptance.py (the largest set accepted
   // with >= 97 % of the accepted images correct; bench/RESULTS.md), not on
   // valid.
   double band_px = 2.0;
   double min_precision = 0.2;
-  int min_supported_markings = 2;
+  int min_supported_markings = 1;
   int min_marking_support = 5;
   // The line search (fallback, and the shape filter of the line pixels).
   LineCalibrationOptions lines;

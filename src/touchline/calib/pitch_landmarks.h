@@ -4,9 +4,12 @@
 //
 // The model (train/pitch_landmarks/, card in models/pitch-landmarks/) is a
 // small encoder-decoder trained from scratch with PyTorch and run here with
-// OpenCV DNN. Its input is the whole frame resized to 384x224 (RGB, scaled
-// to [0, 1], then (x - 0.5) / 0.25); its output is one sigmoid heatmap per
-// keypoint at output stride 4 (96x56), trained on Gaussian targets
+// OpenCV DNN. It was trained on 384x224 inputs with zoom augmentation
+// (0.7-2.2x) and is fully convolutional; Touchline runs it on the whole
+// frame resized to 512x288 (a 1.33x zoom: keypoints are found more
+// precisely, chosen on the train split, bench/RESULTS.md). Input RGB, scaled
+// to [0, 1], then (x - 0.5) / 0.25; output one sigmoid heatmap per
+// keypoint at output stride 4 (128x72), trained on Gaussian targets
 // (sigma 1.5 cells) with the CenterNet focal loss, so a cell's value is the
 // confidence that the keypoint is there. Decoding takes each heatmap's
 // maximum and refines it to sub-cell precision with a parabola through the
@@ -39,10 +42,11 @@ struct PitchLandmark {
   double confidence = 0;  // Heatmap peak, 0..1.
 };
 
-// The heatmaps' geometry, fixed by the shipped model.
+// The heatmaps' geometry: the input size Touchline runs the shipped model
+// at (it was trained at 384x224; see the top of this file) and its stride.
 inline constexpr int kPitchLandmarkCount = 32;
-inline constexpr int kPitchLandmarkInputWidth = 384;
-inline constexpr int kPitchLandmarkInputHeight = 224;
+inline constexpr int kPitchLandmarkInputWidth = 512;
+inline constexpr int kPitchLandmarkInputHeight = 288;
 inline constexpr int kPitchLandmarkStride = 4;
 
 // models/pitch-landmarks/pitch_landmarks.onnx in the source tree, or

@@ -192,12 +192,19 @@ Result<ImageCalibrationEvalReport> EvaluateImageCalibration(const fs::path& data
     }
     r.per_image.push_back(std::move(ir));
   }
-  for (size_t k = 0; k < o.methods.size(); ++k) {
+  const auto scorable = [&](const ImageCalibrationEvalImage& img) {
+    return img.label_fit_px <= o.correct_px;
+  };
+  for (const auto& img : r.per_image) {
+    if (!scorable(img)) r.unscorable_images.push_back(img.image);
+  }
+  const auto summarise = [&](size_t k, bool scorable_only) {
     ImageCalibrationMethodReport mr;
     mr.method = o.methods[k];
     std::vector<double> px, m;
     double ms = 0;
     for (const auto& img : r.per_image) {
+      if (scorable_only && !scorable(img)) continue;
       const auto& res = img.results[k];
       ++mr.images;
       ms += res.ms;
@@ -211,7 +218,12 @@ Result<ImageCalibrationEvalReport> EvaluateImageCalibration(const fs::path& data
     mr.reprojection_px = Summarise(px);
     mr.pitch_error_m = Summarise(m);
     mr.ms_per_image = mr.images ? ms / mr.images : 0;
-    r.methods.push_back(mr);
+    return mr;
+  };
+  for (size_t k = 0; k < o.methods.size(); ++k) {
+    ImageCalibrationMethodReport mr = summarise(k, false);
+    mr.scorable.push_back(summarise(k, true));
+    r.methods.push_back(std::move(mr));
   }
   return r;
 }
@@ -238,6 +250,7 @@ OrderedJson MethodJson(const ImageCalibrationMethodReport& m) {
   j["reprojection_px"] = Dist(m.reprojection_px);
   j["pitch_error_m"] = Dist(m.pitch_error_m);
   j["ms_per_image"] = m.ms_per_image;
+  if (!m.scorable.empty()) j["scorable"] = MethodJson(m.scorable.front());
   return j;
 }
 
@@ -271,6 +284,10 @@ OrderedJson ImageCalibrationEvalReport::ToJson(bool with_images) const {
   OrderedJson all = OrderedJson::object();
   for (const auto& m : methods) all[std::string(ToString(m.method))] = MethodJson(m);
   j["methods"] = std::move(all);
+  OrderedJson audit;
+  audit["max_label_fit_px"] = correct_px;
+  audit["unscorable_images"] = unscorable_images;
+  j["label_audit"] = std::move(audit);
   if (with_images) {
     OrderedJson list = OrderedJson::array();
     for (const auto& img : per_image) {

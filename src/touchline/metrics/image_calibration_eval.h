@@ -6,6 +6,12 @@
 // keypoints through the estimated homography (px of the original
 // 1920x1080 frame) and the mean pitch distance of their back-projection (m).
 // An image is "correct" when accepted with a mean error <= correct_px.
+// Label audit: an image whose labelled keypoints are not themselves within
+// correct_px of one homography (label_fit_px, the labels' own least-squares
+// fit, > correct_px: a keypoint labelled where it is not) cannot be scored
+// at correct_px by any estimate. Each method's `scorable` figures leave such
+// images out; the top-level figures keep every image, and the images are
+// listed (label_audit.unscorable_images).
 // Method "both" is derived from the same runs of "model" and "lines"
 // (the model's result when accepted, else the line search's), so it costs
 // nothing extra and its time is the model's plus, on fallback, the lines'.
@@ -64,6 +70,9 @@ struct ImageCalibrationMethodReport {
   int from_model = 0, from_lines = 0;
   Distribution reprojection_px, pitch_error_m;  // Over accepted images.
   double ms_per_image = 0;
+  // The same over the images whose labels pass the audit (above); its own
+  // `scorable` is unused.
+  std::vector<ImageCalibrationMethodReport> scorable;
 };
 
 struct ImageCalibrationEvalReport {
@@ -71,6 +80,7 @@ struct ImageCalibrationEvalReport {
   double correct_px = 0;
   std::vector<ImageCalibrationMethodReport> methods;
   std::vector<ImageCalibrationEvalImage> per_image;
+  std::vector<std::string> unscorable_images;  // label_fit_px > correct_px.
   OrderedJson ToJson(bool with_images) const;
 };
 

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 #include "touchline/metrics/position_eval.h"
 #include "touchline/testing/test_data.h"
@@ -45,6 +49,66 @@ TEST(ImageCalibrationEval, ScoresMethodsOnTheSameImagesAgainstTheLabels) {
   EXPECT_EQ(j["accepted"], 1);
   EXPECT_EQ(j["correct"], 1);  // Mean keypoint error <= 20 px at 1920x1080.
   EXPECT_LE(j["correct"].get<int>(), j["accepted"].get<int>());
+}
+
+// The label audit of eval calibration: the same image twice, once with its
+// labels and once with one labelled keypoint moved a third of the frame
+// away (as on the valid images where a keypoint is labelled where it is
+// not). The second cannot be scored at 20 px by any estimate: it is listed
+// and left out of `scorable`, and kept in the top-level figures.
+TEST(ImageCalibrationEval, ImagesWhoseLabelsFitNoHomographyAreNotScorable) {
+  const auto dataset = testing::RequireData("pitch-keypoints");
+  std::vector<std::filesystem::path> labels;
+  for (const auto& e : std::filesystem::directory_iterator(dataset / "valid" / "labels")) {
+    labels.push_back(e.path());
+  }
+  std::sort(labels.begin(), labels.end());
+  ASSERT_FALSE(labels.empty());
+  const auto image = dataset / "valid" / "images" / (labels[0].stem().string() + ".jpg");
+  const auto text = ReadFileToString(labels[0]);
+  ASSERT_TRUE(text.has_value());
+  std::vector<double> v;
+  {
+    std::istringstream in(*text);
+    for (double x; in >> x;) v.push_back(x);
+  }
+  // class, box (4), then x y visibility per keypoint: move the first visible one.
+  std::vector<double> moved = v;
+  for (size_t k = 5; k + 2 < moved.size(); k += 3) {
+    if (moved[k + 2] > 0) {
+      moved[k] = moved[k] < 0.5 ? moved[k] + 0.33 : moved[k] - 0.33;
+      break;
+    }
+  }
+  const auto dir = std::filesystem::path(testing::TempDir()) / "label_audit_kp";
+  std::filesystem::create_directories(dir / "valid" / "labels");
+  std::filesystem::create_directories(dir / "valid" / "images");
+  auto join = [](const std::vector<double>& xs) {
+    std::string out;
+    for (double x : xs) out += fmt::format("{} ", x);
+    return out;
+  };
+  ASSERT_TRUE(WriteFileAtomic(dir / "valid" / "labels" / "a.txt", join(v)));
+  ASSERT_TRUE(WriteFileAtomic(dir / "valid" / "labels" / "b.txt", join(moved)));
+  for (const char* name : {"a.jpg", "b.jpg"}) {
+    std::filesystem::copy_file(image, dir / "valid" / "images" / name,
+                               std::filesystem::copy_options::overwrite_existing);
+  }
+  ImageCalibrationEvalOptions o;
+  o.methods = {ImageCalibrationMethod::kModel};
+  auto r = EvaluateImageCalibration(dir, o);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  ASSERT_EQ(r->per_image.size(), 2u);
+  EXPECT_LT(r->per_image[0].label_fit_px, o.correct_px);
+  EXPECT_GT(r->per_image[1].label_fit_px, o.correct_px);
+  ASSERT_EQ(r->unscorable_images.size(), 1u);
+  EXPECT_EQ(r->unscorable_images[0], r->per_image[1].image);
+  EXPECT_EQ(r->methods[0].images, 2);
+  ASSERT_EQ(r->methods[0].scorable.size(), 1u);
+  EXPECT_EQ(r->methods[0].scorable[0].images, 1);
+  const auto j = r->ToJson(false);
+  EXPECT_EQ(j["scorable"]["images"], 1);
+  EXPECT_EQ(j["label_audit"]["unscorable_images"].size(), 1u);
 }
 
 TEST(ImageCalibrationEval, BadFoldersAreClearErrors) {

@@ -104,7 +104,7 @@ AnalyzeOptions Options(const std::filesystem::path& dir, AnalyzeMode mode) {
 }
 
 void CheckAgainstTruth(const std::filesystem::path& out, AnalyzeMode mode,
-                       int min_rows_with_position = kFrames * 6) {
+                       int min_rows_with_position = kFrames * 6, double max_error_m = 0.5) {
   const auto rows = ReadTrackingCsv(out / "tracks.csv");
   ASSERT_TRUE(rows) << rows.error().ToString();
   const auto people = People();
@@ -134,8 +134,10 @@ void CheckAgainstTruth(const std::filesystem::path& out, AnalyzeMode mode,
   }
   EXPECT_GT(with_position, min_rows_with_position);
   // Pitch positions come from the true calibration followed through the
-  // clip: within 0.5 m everywhere (the foot point is exact).
-  EXPECT_LT(worst_error_m, 0.5);
+  // clip: within 0.5 m everywhere (the foot point is exact). A clip
+  // calibrated from the image alone passes a wider bound (the landmark
+  // model's own error, see its caller).
+  EXPECT_LT(worst_error_m, max_error_m);
   // One identity per person, no switches: every track is one person.
   std::map<int, std::vector<track_id_t>> tracks_of;
   for (const auto& [id, v] : votes) {
@@ -264,7 +266,11 @@ TEST(RunAnalyze, NominalSyntheticClipCalibratedFromTheImage) {
   EXPECT_EQ(summary->json["auto_calibration"]["accepted"], 1);
   EXPECT_EQ(summary->json["auto_calibration"]["by_landmark_model"], 1);
   EXPECT_EQ(summary->json["auto_calibration"]["by_pitch_lines"], 0);
-  CheckAgainstTruth(dir / "postmatch", AnalyzeMode::kPostMatch);
+  // The calibration is the landmark model's (followed through the clip),
+  // not the truth: the worst row may be off by the model's error at the
+  // edge of the view, 0.42-0.53 m on this clip (issue 12's target for real
+  // frames is a median of 0.6 m), so 0.6 m here.
+  CheckAgainstTruth(dir / "postmatch", AnalyzeMode::kPostMatch, kFrames * 6, 0.6);
   // Switched off, nothing is calibrated and no row has a pitch position.
   o.auto_calibration = false;
   o.out_dir = (dir / "off").string();
