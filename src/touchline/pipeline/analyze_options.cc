@@ -245,6 +245,14 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
       return OkStatus();
     };
   };
+  std::map<std::string, Setter> camera_motion = {
+      {"max_corners", Integer(&o->camera_motion.max_corners)},
+      {"max_width_px", Integer(&o->camera_motion.max_width_px)},
+  };
+  std::map<std::string, Setter> carry = {
+      {"max_width_px", Integer(&o->carry.max_width_px)},
+      {"points_per_box", Integer(&o->carry.points_per_box)},
+  };
   std::map<std::string, Setter> pose = {
       {"model", Text(&o->pose_stage.pose.model_path)},
       {"flip_test", Boolean(&o->pose_stage.pose.flip_test)},
@@ -316,6 +324,8 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
       {"shot_cut", group(&shot_cut)},
       {"pitch_tracker", group(&pitch)},
       {"line_calibration", group(&line_calibration)},
+      {"camera_motion", group(&camera_motion)},
+      {"carry", group(&carry)},
   };
   return ApplyObject(config, root, top);
 }

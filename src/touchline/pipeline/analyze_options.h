@@ -34,7 +34,17 @@ std::optional<AnalyzeMode> AnalyzeModeFromString(std::string_view name);
 struct AnalyzeOptions {
   // The detector's pitch mask is on: people off the pitch (staff, ball boys,
   // the crowd) would otherwise be tracked and, worse, clustered as a "team".
-  AnalyzeOptions() { detector.pitch_mask.enabled = true; }
+  //
+  // Camera motion with 500 corners, not BoT-SORT's 1000 (`touchline track`
+  // keeps those): BoT-SORT finds them at half of 1080p, analyze at most
+  // 640 px wide (camera_motion.max_width_px), so 500 is about the same
+  // density of corners per image area; on a 1080p clip the estimated motion
+  // moves by at most 0.6 px at the frame's corners and the track stage
+  // costs 2 ms a frame less (bench/RESULTS.md, sixth session).
+  AnalyzeOptions() {
+    detector.pitch_mask.enabled = true;
+    camera_motion.max_corners = 500;
+  }
 
   std::string video;    // Input: file, folder or stream (video/frame_source.h).
   std::string out_dir;  // Output folder (created).

@@ -372,6 +372,31 @@ TEST(AnalyzeConfig, CalibrationRetryDefaultsDependOnTheMode) {
   EXPECT_NE(s.error().message.find("line_search_every_tries"), std::string::npos);
 }
 
+// The camera-motion and carry keys of the config reach their stages'
+// options; analyze's defaults are 500 corners and a 960 px carry width.
+TEST(AnalyzeConfig, CameraMotionAndCarryKeys) {
+  AnalyzeOptions defaults;
+  EXPECT_EQ(defaults.camera_motion.max_corners, 500);
+  EXPECT_EQ(defaults.carry.max_width_px, 960);
+  const auto dir = testing::TempDir();
+  ASSERT_TRUE(WriteFileAtomic(dir / "cm.json", R"({"camera_motion": {"max_corners": 1000, "max_width_px": 0},
+                                                   "carry": {"max_width_px": 0, "points_per_box": 12}})"));
+  AnalyzeOptions o;
+  ASSERT_TRUE(LoadAnalyzeConfig((dir / "cm.json").string(), &o));
+  EXPECT_EQ(o.camera_motion.max_corners, 1000);
+  EXPECT_EQ(o.camera_motion.max_width_px, 0);
+  EXPECT_EQ(o.carry.max_width_px, 0);
+  EXPECT_EQ(o.carry.points_per_box, 12);
+  ASSERT_TRUE(WriteFileAtomic(dir / "cm_bad.json", R"({"carry": {"max_width_px": -5}})"));
+  AnalyzeOptions bad;
+  bad.video = "v.mp4";
+  bad.out_dir = "out";
+  ASSERT_TRUE(LoadAnalyzeConfig((dir / "cm_bad.json").string(), &bad));
+  const Status s = bad.Validate();
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message.find("max_width_px"), std::string::npos) << s.error().message;
+}
+
 TEST(AnalyzeConfig, InvalidInput) {
   const auto dir = testing::TempDir();
   AnalyzeOptions o;

@@ -22,6 +22,7 @@ Status CarryStageOptions::Validate() const {
     return InvalidArgument("analyze: carry score_decay must be in (0, 1]");
   if (!(min_box_height_px >= 0))
     return InvalidArgument("analyze: carry min_box_height_px must be >= 0");
+  if (max_width_px < 0) return InvalidArgument("analyze: carry max_width_px must be >= 0 (0: none)");
   return OkStatus();
 }
 
@@ -48,6 +49,11 @@ cv::Rect SearchRect(const Box& b, cv::Size size) {
 
 }  // namespace
 
+double CarryScale(const CarryStageOptions& options, int width) {
+  if (options.max_width_px <= 0 || width <= options.max_width_px) return 1.0;
+  return static_cast<double>(options.max_width_px) / width;
+}
+
 std::vector<cv::Mat> CarryPyramid(const cv::Mat& gray, const CarryStageOptions& options) {
   std::vector<cv::Mat> pyramid;
   if (gray.empty()) return pyramid;
@@ -70,8 +76,10 @@ std::vector<Detection> CarryBoxes(const cv::Mat& previous_gray,
                                   const std::vector<cv::Mat>& previous_pyramid,
                                   const std::vector<cv::Mat>& pyramid,
                                   const std::vector<Detection>& people,
-                                  const CarryStageOptions& options) {
+                                  const CarryStageOptions& options,
+                                  std::vector<size_t>* carried_from) {
   std::vector<Detection> out;
+  if (carried_from) carried_from->clear();
   if (previous_gray.empty() || previous_pyramid.empty() || pyramid.empty() ||
       previous_pyramid[0].size() != pyramid[0].size() ||
       previous_gray.size() != previous_pyramid[0].size())
@@ -116,16 +124,61 @@ std::vector<Detection> CarryBoxes(const cv::Mat& previous_gray,
     d.box.y_px += Median(dy[i]);
     d.score = static_cast<float>(d.score * options.score_decay);
     out.push_back(d);
+    if (carried_from) carried_from->push_back(i);
   }
   return out;
 }
 
+namespace {
+
+// The frame's grey image at the carry stage's working scale.
+cv::Mat WorkedGray(const cv::Mat& gray, double scale) {
+  if (scale >= 1.0 || gray.empty()) return gray;
+  cv::Mat small;
+  cv::resize(gray, small,
+             cv::Size(std::max(1, static_cast<int>(std::lround(gray.cols * scale))),
+                      std::max(1, static_cast<int>(std::lround(gray.rows * scale)))),
+             0, 0, cv::INTER_AREA);
+  return small;
+}
+
+// Carries full-frame `people` between two worked images (scale s): boxes
+// are shrunk for the search and their motion is scaled back, so a carried
+// box keeps its detection's size exactly.
+std::vector<Detection> CarryScaled(const cv::Mat& previous_small, const std::vector<cv::Mat>& previous_pyramid,
+                                   const std::vector<cv::Mat>& pyramid, const std::vector<Detection>& people,
+                                   const CarryStageOptions& options, double s) {
+  if (s >= 1.0) return CarryBoxes(previous_small, previous_pyramid, pyramid, people, options);
+  std::vector<Detection> shrunk = people;
+  for (Detection& d : shrunk) d.box = Box{d.box.x_px * s, d.box.y_px * s, d.box.w_px * s, d.box.h_px * s};
+  CarryStageOptions o = options;
+  o.min_box_height_px = options.min_box_height_px * s;
+  std::vector<size_t> from;
+  std::vector<Detection> moved = CarryBoxes(previous_small, previous_pyramid, pyramid, shrunk, o, &from);
+  std::vector<Detection> out;
+  out.reserve(moved.size());
+  for (size_t k = 0; k < moved.size(); ++k) {
+    const size_t i = from[k];
+    Detection d = people[i];
+    d.box.x_px += (moved[k].box.x_px - shrunk[i].box.x_px) / s;
+    d.box.y_px += (moved[k].box.y_px - shrunk[i].box.y_px) / s;
+    d.score = moved[k].score;
+    out.push_back(d);
+  }
+  return out;
+}
+
+}  // namespace
+
 Status CarryStage::Process(FrameWork& work) {
   std::vector<cv::Mat> pyramid;
+  const double s = CarryScale(options_, work.frame.image.cols);
+  cv::Mat gray;  // At the working scale; made only when needed.
   if (!work.detected && !previous_people_.empty()) {
+    gray = WorkedGray(work.Gray(), s);
     if (previous_pyramid_.empty()) previous_pyramid_ = CarryPyramid(previous_gray_, options_);
-    pyramid = CarryPyramid(work.Gray(), options_);
-    work.people = CarryBoxes(previous_gray_, previous_pyramid_, pyramid, previous_people_, options_);
+    pyramid = CarryPyramid(gray, options_);
+    work.people = CarryScaled(previous_gray_, previous_pyramid_, pyramid, previous_people_, options_, s);
     carried_ += static_cast<long long>(work.people.size());
     lost_ += static_cast<long long>(previous_people_.size() - work.people.size());
   }
@@ -134,7 +187,7 @@ Status CarryStage::Process(FrameWork& work) {
     previous_gray_.release();
     pyramid.clear();
   } else {
-    previous_gray_ = work.Gray();
+    previous_gray_ = gray.empty() ? WorkedGray(work.Gray(), s) : gray;
   }
   // A detected frame's pyramid is built when the next frame needs it.
   previous_pyramid_ = std::move(pyramid);
@@ -143,11 +196,12 @@ Status CarryStage::Process(FrameWork& work) {
 
 void CarryStage::WarmUp(cv::Size frame_size) const {
   if (frame_size.width < 64 || frame_size.height < 64) return;
-  const cv::Mat a = WarmUpGray(frame_size), b = WarmUpGray(frame_size, 2);
+  const double s = CarryScale(options_, frame_size.width);
+  const cv::Mat a = WorkedGray(WarmUpGray(frame_size), s), b = WorkedGray(WarmUpGray(frame_size, 2), s);
   const double w = frame_size.width / 20.0, h = frame_size.height / 8.0;
   const Detection box{Box{frame_size.width / 2.0, frame_size.height / 2.0, w, h}, 0.9f,
                       Role::kPerson, 0};
-  (void)CarryBoxes(a, CarryPyramid(a, options_), CarryPyramid(b, options_), {box}, options_);
+  (void)CarryScaled(a, CarryPyramid(a, options_), CarryPyramid(b, options_), {box}, options_, s);
 }
 
 void CarryStage::OnCut() {

@@ -34,6 +34,13 @@ struct CarryStageOptions {
   // Boxes smaller than this (px, height) are not carried: too few pixels
   // to follow.
   double min_box_height_px = 8.0;
+  // Frames wider than this are worked shrunk to it (0: full resolution);
+  // the boxes' motion is scaled back. A 1080p frame at 960 px: its
+  // pyramid (with derivatives) costs a quarter, and a player 40 px tall
+  // keeps 20 px of texture to follow. window_px, feature_spacing_px and
+  // max_fb_error_px are px of the worked image; min_box_height_px is of the
+  // frame.
+  int max_width_px = 960;
 
   Status Validate() const;
 };
@@ -58,7 +65,7 @@ class CarryStage : public Stage {
 
  private:
   CarryStageOptions options_;
-  cv::Mat previous_gray_;
+  cv::Mat previous_gray_;  // At the working scale (CarryScale).
   // Its LK pyramid (with derivatives), kept from the frame that carried so
   // that each frame's pyramid is built once; empty after a detected frame.
   std::vector<cv::Mat> previous_pyramid_;
@@ -73,12 +80,19 @@ std::vector<Detection> CarryBoxes(const cv::Mat& previous_gray, const cv::Mat& g
                                   const CarryStageOptions& options);
 // The same with the two frames' LK pyramids given (CarryPyramid), so that a
 // video's frames each build theirs once; `previous_gray` is where the
-// corners are found. Empty or mismatched inputs carry nothing.
+// corners are found. Empty or mismatched inputs carry nothing. When
+// `carried_from` is given it receives, for each box returned, the index in
+// `people` of the box it was carried from.
 std::vector<Detection> CarryBoxes(const cv::Mat& previous_gray,
                                   const std::vector<cv::Mat>& previous_pyramid,
                                   const std::vector<cv::Mat>& pyramid,
                                   const std::vector<Detection>& people,
-                                  const CarryStageOptions& options);
+                                  const CarryStageOptions& options,
+                                  std::vector<size_t>* carried_from = nullptr);
+
+// The factor CarryStage shrinks a frame `width` px wide by (<= 1; 1 when
+// max_width_px is 0 or the frame is no wider).
+double CarryScale(const CarryStageOptions& options, int width);
 // The Lucas-Kanade pyramid of a grey frame, with derivatives, for the
 // window and levels of `options`.
 std::vector<cv::Mat> CarryPyramid(const cv::Mat& gray, const CarryStageOptions& options);

@@ -108,6 +108,44 @@ TEST(CarryStage, ReusedPyramidsCarryExactlyAsFromScratch) {
   }
 }
 
+// A 1080p frame is worked at 960 px (max_width_px): the players' motion
+// comes back in frame pixels within a quarter pixel, as at full
+// resolution, and a carried box keeps its detection's size exactly.
+TEST(CarryStage, AWideFrameIsWorkedShrunkAndItsMotionScaledBack) {
+  const std::vector<cv::Mat> patches = Patches(5, 3, {40, 100});
+  const std::vector<cv::Point> before = {{300, 400}, {900, 600}, {1500, 300}};
+  const std::vector<cv::Point> after = {{306, 396}, {892, 603}, {1511, 300}};
+  auto scene = [&](const std::vector<cv::Point>& at) {
+    cv::Mat frame(1080, 1920, CV_8UC3, cv::Scalar(60, 140, 60));
+    for (size_t i = 0; i < at.size(); ++i) patches[i].copyTo(frame(cv::Rect(at[i], patches[i].size())));
+    return frame;
+  };
+  EXPECT_DOUBLE_EQ(CarryScale(CarryStageOptions{}, 1920), 0.5);
+  EXPECT_DOUBLE_EQ(CarryScale(CarryStageOptions{}, 848), 1.0);  // The DFL clip: unchanged.
+  CarryStageOptions full;
+  full.max_width_px = 0;
+  EXPECT_DOUBLE_EQ(CarryScale(full, 1920), 1.0);
+  for (const CarryStageOptions& o : {CarryStageOptions{}, full}) {
+    CarryStage stage(o);
+    FrameWork detected;
+    detected.frame.image = scene(before);
+    detected.detected = true;
+    for (const auto& p : before)
+      detected.people.push_back({Box{double(p.x), double(p.y), 40, 100}, 0.9f, Role::kPerson, 0});
+    ASSERT_TRUE(stage.Process(detected));
+    FrameWork next;
+    next.frame.image = scene(after);
+    ASSERT_TRUE(stage.Process(next));
+    ASSERT_EQ(next.people.size(), 3u) << o.max_width_px;
+    for (size_t i = 0; i < 3; ++i) {
+      EXPECT_NEAR(next.people[i].box.x_px, after[i].x, 0.25) << o.max_width_px << " " << i;
+      EXPECT_NEAR(next.people[i].box.y_px, after[i].y, 0.25) << o.max_width_px << " " << i;
+      EXPECT_EQ(next.people[i].box.w_px, 40);
+      EXPECT_EQ(next.people[i].box.h_px, 100);
+    }
+  }
+}
+
 TEST(CarryStage, WarmUpLeavesTheStageAsItWas) {
   const cv::Mat patch = Patches(3, 1, {16, 40})[0];
   CarryStage fresh(CarryStageOptions{}), warmed(CarryStageOptions{});
@@ -143,6 +181,9 @@ TEST(CarryStage, InvalidInputNamesTheField) {
   o = {};
   o.score_decay = 1.5;
   EXPECT_NE(o.Validate().error().message.find("score_decay"), std::string::npos);
+  o = {};
+  o.max_width_px = -1;
+  EXPECT_NE(o.Validate().error().message.find("max_width_px"), std::string::npos);
   EXPECT_TRUE(CarryStageOptions{}.Validate());
   // Frames of different sizes carry nothing.
   EXPECT_TRUE(CarryBoxes(cv::Mat(10, 10, CV_8U), cv::Mat(20, 20, CV_8U), {}, {}).empty());
