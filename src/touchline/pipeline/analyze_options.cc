@@ -235,6 +235,7 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
       {"working_width_px", Integer(&o->line_calibration.working_width_px)},
       {"min_fov_deg", Number(&o->line_calibration.min_fov_deg)},
       {"max_fov_deg", Number(&o->line_calibration.max_fov_deg)},
+      {"grid_prefilter_keep", Integer(&o->line_calibration.grid_prefilter_keep)},
   };
   auto window = [](std::optional<std::pair<double, double>>* out) -> Setter {
     return [out](const Json& v, const std::string& where) -> Status {
