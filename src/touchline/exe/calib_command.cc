@@ -515,7 +515,8 @@ int RunEvalPositions(const std::vector<std::string>& args) {
       "people, "
       "projects their foot points onto the pitch and matches them one-to-one to the labelled "
       "players within "
-      "the gate (doc/cli.md).");
+      "the gate; frames whose labelled homography misses the painted lines (label audit) are "
+      "also reported apart, as 'audited' (doc/cli.md).");
   parser.AddString("dataset", &dataset, "players-on-pitch folder (players_on_pitch.json)", true);
   parser.AddDouble("gate-m", &options.gate_m, "matching gate on the pitch in metres (default 2)");
   parser.AddString("method", &method, "calibration: lines, model or both (default both)");
