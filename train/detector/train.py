@@ -117,8 +117,11 @@ def box_iou(a, b):
     return inter / (area_a[:, None] + area_b[None] - inter + 1e-9)
 
 
-def simota(boxes, cls_logit, obj_logit, gt, grid, stride, nc):
-    """SimOTA (YOLOX): returns (fg mask over anchors, matched gt index per fg anchor)."""
+def simota(boxes, cls_logit, obj_logit, gt, grid, stride, nc, ball_min_k=1):
+    """SimOTA (YOLOX): returns (fg mask over anchors, matched gt index per fg anchor).
+    ball_min_k: at least this many anchors for a ball (class 0): its dynamic k
+    (the sum of its top-10 IoUs) is 1 for a ball a few px wide, against 5-10
+    for a player."""
     centers = (grid + 0.5) * stride[:, None]
     gxy = (gt[:, 1:3] + gt[:, 3:5]) / 2
     in_box = ((centers[None, :, 0] > gt[:, None, 1]) & (centers[None, :, 0] < gt[:, None, 3]) &
@@ -135,6 +138,8 @@ def simota(boxes, cls_logit, obj_logit, gt, grid, stride, nc):
                                       onehot[:, None].expand(-1, p.shape[0], -1), reduction="none").sum(-1)
     cost = cls_cost + 3.0 * -torch.log(ious + 1e-8) + 1e5 * (~(in_box & in_ctr)[:, cand]).float()
     k = torch.topk(ious, min(10, ious.shape[1]), 1).values.sum(1).int().clamp(min=1)
+    if ball_min_k > 1:
+        k = torch.where(gt[:, 0] == 0, k.clamp(min=ball_min_k), k)
     match = torch.zeros_like(cost, dtype=torch.bool)
     for g in range(len(gt)):
         idx = torch.topk(cost[g], int(min(k[g], cost.shape[1])), largest=False).indices
@@ -150,7 +155,9 @@ def simota(boxes, cls_logit, obj_logit, gt, grid, stride, nc):
     return fg, match[:, fg_c].float().argmax(0)
 
 
-def yolox_loss(raw, targets, grid, stride, nc):
+def yolox_loss(raw, targets, grid, stride, nc, ball_weight=1.0, ball_min_k=1):
+    """ball_weight multiplies the box, class and objectness terms of the
+    anchors assigned to a ball (1: YOLOX's loss)."""
     boxes = decode(raw.detach(), grid, stride)
     loss_iou = loss_obj = loss_cls = 0.0
     nfg = 0
@@ -159,16 +166,20 @@ def yolox_loss(raw, targets, grid, stride, nc):
         obj_t = torch.zeros(raw.shape[1])
         if len(gt):
             with torch.no_grad():
-                fg, gi = simota(boxes[b], raw[b, :, 5:], raw[b, :, 4], gt, grid, stride, nc)
-            if fg.any():
-                pbox = decode(raw[b, fg], grid[fg], stride[fg])
-                iou = box_iou(pbox, gt[gi, 1:5]).diagonal()
-                loss_iou = loss_iou + (1 - iou ** 2).sum()
-                cls_t = F.one_hot(gt[gi, 0].long(), nc).float() * iou.detach()[:, None]
-                loss_cls = loss_cls + F.binary_cross_entropy_with_logits(raw[b, fg, 5:], cls_t, reduction="sum")
-                obj_t[fg] = 1
-                nfg += int(fg.sum())
-        loss_obj = loss_obj + F.binary_cross_entropy_with_logits(raw[b, :, 4], obj_t, reduction="sum")
+                fg, gi = simota(boxes[b], raw[b, :, 5:], raw[b, :, 4], gt, grid, stride, nc, ball_min_k)
+        obj_w = torch.ones(raw.shape[1])
+        if len(gt) and fg.any():
+            pbox = decode(raw[b, fg], grid[fg], stride[fg])
+            iou = box_iou(pbox, gt[gi, 1:5]).diagonal()
+            w = torch.where(gt[gi, 0] == 0, torch.tensor(float(ball_weight)), torch.tensor(1.0))
+            loss_iou = loss_iou + (w * (1 - iou ** 2)).sum()
+            cls_t = F.one_hot(gt[gi, 0].long(), nc).float() * iou.detach()[:, None]
+            loss_cls = loss_cls + (w[:, None] * F.binary_cross_entropy_with_logits(
+                raw[b, fg, 5:], cls_t, reduction="none")).sum()
+            obj_t[fg] = 1
+            obj_w[fg] = w
+            nfg += int(fg.sum())
+        loss_obj = loss_obj + (obj_w * F.binary_cross_entropy_with_logits(raw[b, :, 4], obj_t, reduction="none")).sum()
     n = max(nfg, 1)
     return (5.0 * loss_iou + loss_obj + loss_cls) / n
 
@@ -298,6 +309,8 @@ def main():
     ap.add_argument("--lr", type=float, default=1e-3)
     ap.add_argument("--freeze", choices=["backbone", "none"], default="backbone")
     ap.add_argument("--ball-crop-p", type=float, default=0.5)
+    ap.add_argument("--ball-weight", type=float, default=1.0, help="weight of the loss terms of ball-assigned anchors")
+    ap.add_argument("--ball-min-k", type=int, default=1, help="SimOTA: at least this many anchors per ball")
     ap.add_argument("--full-scale-p", type=float, default=0.33)
     ap.add_argument("--eval-every", type=int, default=90)
     ap.add_argument("--max-minutes", type=float, default=0, help="stop (with a checkpoint) after this long; 0 = no limit")
@@ -414,7 +427,7 @@ def main():
             raw = model.head((pan_out2, pan_out1, pan_out0), raw=True)
         else:
             raw = model(x, raw=True)
-        loss = yolox_loss(raw, ts, grid, stride, len(CLASSES))
+        loss = yolox_loss(raw, ts, grid, stride, len(CLASSES), args.ball_weight, args.ball_min_k)
         if teacher is not None:
             t_feats.clear()
             with torch.no_grad():
