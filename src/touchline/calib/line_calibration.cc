@@ -393,15 +393,17 @@ Result<LineCalibration> CalibrateFromLines(const cv::Mat& bgr, const PitchModel&
       }
     }
   }
-  std::vector<Score> cell_scores(cells.size());
+  // Each cell's homography once (in parallel, each into its own slot), then
+  // the thinned pass (grid_prefilter_keep: the same distance map, fewer
+  // samples and pixels), which decides which cells the full pass scores.
+  std::vector<cv::Matx33d> cell_h(cells.size());
   std::vector<uchar> cell_valid(cells.size(), 0);
-  // The thinned pass (grid_prefilter_keep): the same distance map, fewer
-  // samples and pixels; it decides which cells the full pass scores.
-  const bool prefilter =
-      o.grid_prefilter_keep > 0 && o.grid_prefilter_thin > 1 &&
-      static_cast<size_t>(o.grid_prefilter_keep) < cells.size();
-  std::vector<uchar> rescore(cells.size(), 1);
-  if (prefilter) {
+  cv::parallel_for_(cv::Range(0, static_cast<int>(cells.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) cell_valid[i] = PoseMatrix(cells[i], data.size, &cell_h[i]);
+  });
+  std::vector<uchar> rescore = cell_valid;
+  if (o.grid_prefilter_keep > 0 && o.grid_prefilter_thin > 1 &&
+      static_cast<size_t>(o.grid_prefilter_keep) < cells.size()) {
     SearchData thin = data;
     thin.samples.clear();
     for (size_t i = 0; i < data.samples.size(); i += o.grid_prefilter_thin) thin.samples.push_back(data.samples[i]);
@@ -415,9 +417,7 @@ Result<LineCalibration> CalibrateFromLines(const cv::Mat& bgr, const PitchModel&
     std::vector<double> thin_f(cells.size(), -1.0);
     cv::parallel_for_(cv::Range(0, static_cast<int>(cells.size())), [&](const cv::Range& range) {
       for (int i = range.start; i < range.end; ++i) {
-        cv::Matx33d h;
-        if (!PoseMatrix(cells[i], data.size, &h)) continue;
-        thin_f[i] = Evaluate(thin, h, o.grid_tau_px).f;
+        if (cell_valid[i]) thin_f[i] = Evaluate(thin, cell_h[i], o.grid_tau_px).f;
       }
     });
     std::vector<int> order(cells.size());
@@ -429,12 +429,10 @@ Result<LineCalibration> CalibrateFromLines(const cv::Mat& bgr, const PitchModel&
       if (thin_f[order[k]] > 0) rescore[order[k]] = 1;
     }
   }
+  std::vector<Score> cell_scores(cells.size());
   cv::parallel_for_(cv::Range(0, static_cast<int>(cells.size())), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i) {
-      cv::Matx33d h;
-      if (!PoseMatrix(cells[i], data.size, &h)) continue;
-      cell_valid[i] = 1;
-      if (rescore[i]) cell_scores[i] = Evaluate(data, h, o.grid_tau_px);
+      if (rescore[i]) cell_scores[i] = Evaluate(data, cell_h[i], o.grid_tau_px);
     }
   });
   std::vector<Candidate> grid;
