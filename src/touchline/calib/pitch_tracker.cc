@@ -38,6 +38,8 @@ Status PitchTrackerOptions::Validate() const {
   }
   if (feature_spacing_px < 1)
     return InvalidArgument("pitch_tracker.feature_spacing_px must be >= 1");
+  if (!(refill_fraction >= 0 && refill_fraction <= 1))
+    return InvalidArgument("pitch_tracker.refill_fraction must be in [0, 1]");
   if (!(ransac_threshold_px > 0))
     return InvalidArgument("pitch_tracker.ransac_threshold_px must be > 0");
   if (min_inliers < 4) return InvalidArgument("pitch_tracker.min_inliers must be >= 4");
@@ -286,6 +288,7 @@ PitchTracker::PitchTracker(PitchModel pitch, PitchTrackerOptions options)
 void PitchTracker::Reset() {
   current_.reset();
   previous_gray_.release();
+  features_.clear();
 }
 
 namespace {
@@ -362,6 +365,7 @@ Result<PitchTrackState> PitchTracker::Anchor(const cv::Mat& bgr, const Homograph
   frame_size_ = bgr.size();
   scale_ = std::min(1.0, static_cast<double>(options_.working_width_px) / bgr.cols);
   previous_gray_ = WorkingGray(bgr, scale_);
+  features_.clear();
   if (!use_lines) last_alignment_.reset();
   return Finish(bgr, homography, players, /*tracked=*/true, 0, use_lines);
 }
@@ -389,9 +393,19 @@ Result<PitchTrackState> PitchTracker::Track(const cv::Mat& bgr, const std::vecto
                   static_cast<int>((b.Bottom() + m) * scale_)),
         cv::Scalar(0), cv::FILLED);
   }
+  // The features followed into the previous frame, those off the players;
+  // new corners when too few remain.
   std::vector<cv::Point2f> prev_pts;
-  cv::goodFeaturesToTrack(previous_gray_, prev_pts, options_.max_features, options_.feature_quality,
-                          options_.feature_spacing_px * scale_, mask);
+  for (const cv::Point2f& p : features_) {
+    const int x = static_cast<int>(p.x), y = static_cast<int>(p.y);
+    if (x >= 0 && y >= 0 && x < mask.cols && y < mask.rows && mask.at<uchar>(y, x)) prev_pts.push_back(p);
+  }
+  features_.clear();
+  if (static_cast<double>(prev_pts.size()) < options_.refill_fraction * options_.max_features) {
+    prev_pts.clear();
+    cv::goodFeaturesToTrack(previous_gray_, prev_pts, options_.max_features,
+                            options_.feature_quality, options_.feature_spacing_px * scale_, mask);
+  }
   std::vector<cv::Point2f> from, to;
   if (static_cast<int>(prev_pts.size()) >= options_.min_inliers) {
     std::vector<cv::Point2f> next_pts;
@@ -416,8 +430,14 @@ Result<PitchTrackState> PitchTracker::Track(const cv::Mat& bgr, const std::vecto
       motion.release();
     }
     for (uchar v : inlier_mask) inliers += v ? 1 : 0;
+    if (!motion.empty() && options_.refill_fraction < 1.0) {
+      for (size_t i = 0; i < to.size() && i < inlier_mask.size(); ++i) {
+        if (inlier_mask[i]) features_.push_back(to[i]);
+      }
+    }
   }
   if (motion.empty() || inliers < options_.min_inliers) {
+    features_.clear();
     // Motion lost (blur, a flash, the pitch covered): keep the last
     // homography, flagged untracked, so line re-anchoring can still recover.
     // Lines are always looked at then.
@@ -438,6 +458,7 @@ Result<PitchTrackState> PitchTracker::Track(const cv::Mat& bgr, const std::vecto
 void PitchTracker::SaveState(StateWriter& out) const {
   out.Section("pitch_tracker");
   out.Mat(previous_gray_);
+  out.PodVector(features_);
   out.Pod(scale_);
   out.Pod(frame_size_);
   out.Pod(current_);
@@ -448,6 +469,7 @@ void PitchTracker::SaveState(StateWriter& out) const {
 Status PitchTracker::LoadState(StateReader& in) {
   in.Section("pitch_tracker");
   in.Mat(&previous_gray_);
+  in.PodVector(&features_);
   in.Pod(&scale_);
   in.Pod(&frame_size_);
   in.Pod(&current_);

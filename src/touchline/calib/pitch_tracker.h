@@ -66,6 +66,12 @@ struct PitchTrackerOptions {
   int max_features = 500;
   double feature_quality = 0.005;
   int feature_spacing_px = 10;
+  // The RANSAC inliers of one frame pair, where they landed, are the next
+  // pair's features (as a KLT tracker keeps its features); corners are
+  // found afresh only when fewer than this fraction of max_features remain
+  // off the players (1: every frame). Finding 500 spaced corners was most
+  // of the tracker's cost on an 848 px frame (11 of 13 ms).
+  double refill_fraction = 0.5;
   // Player boxes are grown by this much before masking them out (px).
   int box_margin_px = 6;
   // RANSAC reprojection threshold for the frame-to-frame homography (px at
@@ -172,6 +178,7 @@ class PitchTracker {
   PitchModel pitch_;
   PitchTrackerOptions options_;
   cv::Mat previous_gray_;  // Working scale.
+  std::vector<cv::Point2f> features_;  // In previous_gray_, to follow next (working px).
   double scale_ = 1.0;     // Working / full.
   cv::Size frame_size_;
   std::optional<Homography> current_;

@@ -1,5 +1,7 @@
 #include "touchline/calib/pitch_tracker.h"
 
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -90,6 +92,40 @@ TEST(PitchTracker, FlowOnlyStepsFollowTheCameraBetweenLineSteps) {
     // Four flow steps drift a little more than a line step leaves.
     EXPECT_LT(MeanPx(*s->homography, CameraAt(t)), lines ? 1.5 : 3.0) << "frame " << i;
   }
+}
+
+// Features followed from frame to frame (refill_fraction 0.5, the
+// default) against corners found afresh on every frame (1): over 30
+// flow-only steps of a pan and zoom (no line re-anchoring to hide drift),
+// the followed features drift no more than fresh ones.
+TEST(PitchTracker, FollowedFeaturesDriftNoMoreThanFreshCorners) {
+  const cv::Mat texture = MakePitchTexture(DefaultPitchModel());
+  const int frames = 31;
+  double error[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    PitchTrackerOptions o;
+    o.refill_fraction = k == 0 ? 0.5 : 1.0;
+    PitchTracker tracker(DefaultPitchModel(), o);
+    auto s = tracker.Anchor(RenderPitchView(texture, DefaultPitchModel(), CameraAt(0), kSize),
+                            CameraAt(0));
+    ASSERT_TRUE(s) << s.error().ToString();
+    for (int i = 1; i < frames; ++i) {
+      const double t = 0.6 * i / (frames - 1);
+      s = tracker.Track(RenderPitchView(texture, DefaultPitchModel(), CameraAt(t), kSize), {},
+                        /*use_lines=*/false);
+      ASSERT_TRUE(s) << s.error().ToString();
+      ASSERT_TRUE(s->homography);
+      ASSERT_TRUE(s->tracked) << "frame " << i;
+      error[k] = std::max(error[k], MeanPx(*s->homography, CameraAt(t)));
+    }
+  }
+  std::printf("flow only, 30 steps: worst mean error followed %.3f px, fresh %.3f px\n", error[0],
+              error[1]);
+  EXPECT_LT(error[0], error[1] + 0.25);
+  EXPECT_LT(error[0], 3.0);
+  PitchTrackerOptions bad;
+  bad.refill_fraction = 1.5;
+  EXPECT_NE(bad.Validate().error().message.find("refill_fraction"), std::string::npos);
 }
 
 TEST(PitchTracker, RefinementRemovesAnInitialError) {

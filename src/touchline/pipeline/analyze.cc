@@ -83,6 +83,7 @@ FramePolicyOptions PolicyOptions(const AnalyzeOptions& o, bool has_given) {
   p.line_refine_interval_frames = o.line_refine_interval_frames;
   p.auto_calibration = o.auto_calibration;
   p.auto_calibration_interval_frames = o.auto_calibration_interval_frames;
+  p.auto_calibration_max_interval_frames = o.auto_calibration_max_interval_frames;
   p.line_search_every_tries = o.line_search_every_tries;
   p.has_given_calibration = has_given;
   return p;
@@ -157,6 +158,7 @@ OrderedJson RowShapingJson(const AnalyzeOptions& o) {
   j["config"] = InputFingerprint(o.config_file);
   j["auto_calibration"] = o.auto_calibration;
   j["auto_calibration_interval_frames"] = o.auto_calibration_interval_frames;
+  j["auto_calibration_max_interval_frames"] = o.auto_calibration_max_interval_frames;
   j["line_search_every_tries"] = o.line_search_every_tries;
   j["max_frames"] = o.max_frames;
   j["detection_hz"] = o.detection_hz;

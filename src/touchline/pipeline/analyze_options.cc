@@ -100,6 +100,9 @@ Status AnalyzeOptions::Validate() const {
     return InvalidArgument(
         "analyze: auto_calibration_interval_frames must be >= 1 (0: the mode's default)");
   }
+  if (auto_calibration_max_interval_frames < 1) {
+    return InvalidArgument("analyze: auto_calibration_max_interval_frames must be >= 1");
+  }
   if (line_search_every_tries < -1) {
     return InvalidArgument(
         "analyze: line_search_every_tries must be >= 0 (0: never; -1: the mode's default)");
@@ -225,6 +228,7 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
   };
   std::map<std::string, Setter> pitch = {
       {"refine_with_lines", Boolean(&o->pitch_tracker.refine_with_lines)},
+      {"refill_fraction", Number(&o->pitch_tracker.refill_fraction)},
       {"min_valid_alignment", Number(&o->pitch_tracker.min_valid_alignment)},
       {"alignment_band_px", Number(&o->pitch_tracker.alignment_band_px)},
   };
@@ -249,6 +253,7 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
   std::map<std::string, Setter> camera_motion = {
       {"max_corners", Integer(&o->camera_motion.max_corners)},
       {"max_width_px", Integer(&o->camera_motion.max_width_px)},
+      {"refill_fraction", Number(&o->camera_motion.refill_fraction)},
   };
   std::map<std::string, Setter> carry = {
       {"max_width_px", Integer(&o->carry.max_width_px)},
@@ -288,6 +293,8 @@ Status ApplyAnalyzeConfig(const Json& config, std::string_view source, AnalyzeOp
       {"calibration", Text(&o->calibration)},
       {"auto_calibration", Boolean(&o->auto_calibration)},
       {"auto_calibration_interval_frames", Integer(&o->auto_calibration_interval_frames)},
+      {"auto_calibration_max_interval_frames",
+       Integer(&o->auto_calibration_max_interval_frames)},
       {"line_search_every_tries", Integer(&o->line_search_every_tries)},
       {"detections", Text(&o->detections)},
       {"input_width_px", Integer(&o->input_width_px)},

@@ -40,10 +40,16 @@ struct AnalyzeOptions {
   // 640 px wide (camera_motion.max_width_px), so 500 is about the same
   // density of corners per image area; on a 1080p clip the estimated motion
   // moves by at most 0.6 px at the frame's corners and the track stage
-  // costs 2 ms a frame less (bench/RESULTS.md, sixth session).
+  // costs 2 ms a frame less (bench/RESULTS.md, sixth session). The corners
+  // are followed from frame to frame and found afresh only when fewer than
+  // half remain (camera_motion.refill_fraction; BoT-SORT finds them on
+  // every frame): corner finding was a third of the estimate's cost, and
+  // the motion moves by at most 0.16 px at the frame's corners on the DFL
+  // clip (bench/RESULTS.md, seventh session).
   AnalyzeOptions() {
     detector.pitch_mask.enabled = true;
     camera_motion.max_corners = 500;
+    camera_motion.refill_fraction = 0.5;
   }
 
   std::string video;    // Input: file, folder or stream (video/frame_source.h).
@@ -76,12 +82,15 @@ struct AnalyzeOptions {
   // otherwise take a tenth of the machine from the live frames.
   bool auto_calibration = true;
   int auto_calibration_interval_frames = 0;
-  // The line search backs up the landmark model on a shot's first try and
-  // after N, 3N, 7N, ... failed tries (N = this; frame_policy.h); 0: never. -1: the
+  // While tries keep failing in a shot, the gap between them doubles up to
+  // this many frames (frame_policy.h; at least the interval above).
+  int auto_calibration_max_interval_frames = 25;
+  // The line search backs up the landmark model after N, 3N, 7N, ...
+  // failed tries in a shot (N = this; frame_policy.h); 0: never. -1: the
   // mode's default (ApplyModeDefaults): 10 post-match, 0 in real time. With
-  // the 160-epoch landmark model the line search accepted no image the
-  // model refused on pitch-keypoints valid or players-on-pitch
-  // (bench/RESULTS.md), at ten times its cost: rarely.
+  // the shipped landmark model the line search calibrated no image
+  // correctly that the model refused on pitch-keypoints train and valid or
+  // players-on-pitch (bench/RESULTS.md), at ten times its cost: rarely.
   int line_search_every_tries = -1;
   LineCalibrationOptions line_calibration;
   // Detector model; empty = DefaultDetectorModel() (detect/detector.h: the

@@ -348,6 +348,7 @@ TEST(AnalyzeConfig, CalibrationRetryDefaultsDependOnTheMode) {
   post.ApplyModeDefaults();
   EXPECT_EQ(post.auto_calibration_interval_frames, 12);
   EXPECT_EQ(post.line_search_every_tries, 10);
+  EXPECT_EQ(post.auto_calibration_max_interval_frames, 25);
   AnalyzeOptions live;
   live.mode = AnalyzeMode::kRealTime;
   live.ApplyModeDefaults();
@@ -355,12 +356,14 @@ TEST(AnalyzeConfig, CalibrationRetryDefaultsDependOnTheMode) {
   EXPECT_EQ(live.line_search_every_tries, 0);
   const auto dir = testing::TempDir();
   ASSERT_TRUE(WriteFileAtomic(dir / "c.json", R"({"mode": "realtime", "line_search_every_tries": 3,
-                                                  "auto_calibration_interval_frames": 6})"));
+                                                  "auto_calibration_interval_frames": 6,
+                                                  "auto_calibration_max_interval_frames": 48})"));
   AnalyzeOptions given;
   ASSERT_TRUE(LoadAnalyzeConfig((dir / "c.json").string(), &given));
   given.ApplyModeDefaults();
   EXPECT_EQ(given.line_search_every_tries, 3);
   EXPECT_EQ(given.auto_calibration_interval_frames, 6);
+  EXPECT_EQ(given.auto_calibration_max_interval_frames, 48);
   ASSERT_TRUE(WriteFileAtomic(dir / "bad.json", R"({"line_search_every_tries": -2})"));
   AnalyzeOptions bad;
   bad.video = "v.mp4";
@@ -370,21 +373,35 @@ TEST(AnalyzeConfig, CalibrationRetryDefaultsDependOnTheMode) {
   const Status s = bad.Validate();
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message.find("line_search_every_tries"), std::string::npos);
+  ASSERT_TRUE(
+      WriteFileAtomic(dir / "bad_gap.json", R"({"auto_calibration_max_interval_frames": 0})"));
+  AnalyzeOptions bad_gap;
+  bad_gap.video = "v.mp4";
+  bad_gap.out_dir = "out";
+  ASSERT_TRUE(LoadAnalyzeConfig((dir / "bad_gap.json").string(), &bad_gap));
+  bad_gap.ApplyModeDefaults();
+  const Status g = bad_gap.Validate();
+  ASSERT_FALSE(g);
+  EXPECT_NE(g.error().message.find("auto_calibration_max_interval_frames"), std::string::npos);
 }
 
 // The camera-motion and carry keys of the config reach their stages'
-// options; analyze's defaults are 500 corners and a 960 px carry width.
+// options; analyze's defaults are 500 corners, followed until half are
+// lost, and a 960 px carry width.
 TEST(AnalyzeConfig, CameraMotionAndCarryKeys) {
   AnalyzeOptions defaults;
   EXPECT_EQ(defaults.camera_motion.max_corners, 500);
+  EXPECT_EQ(defaults.camera_motion.refill_fraction, 0.5);
+  EXPECT_EQ(CameraMotionOptions{}.refill_fraction, 1.0);  // `touchline track`: BoT-SORT's.
   EXPECT_EQ(defaults.carry.max_width_px, 960);
   const auto dir = testing::TempDir();
-  ASSERT_TRUE(WriteFileAtomic(dir / "cm.json", R"({"camera_motion": {"max_corners": 1000, "max_width_px": 0},
+  ASSERT_TRUE(WriteFileAtomic(dir / "cm.json", R"({"camera_motion": {"max_corners": 1000, "max_width_px": 0, "refill_fraction": 1},
                                                    "carry": {"max_width_px": 0, "points_per_box": 12}})"));
   AnalyzeOptions o;
   ASSERT_TRUE(LoadAnalyzeConfig((dir / "cm.json").string(), &o));
   EXPECT_EQ(o.camera_motion.max_corners, 1000);
   EXPECT_EQ(o.camera_motion.max_width_px, 0);
+  EXPECT_EQ(o.camera_motion.refill_fraction, 1.0);
   EXPECT_EQ(o.carry.max_width_px, 0);
   EXPECT_EQ(o.carry.points_per_box, 12);
   ASSERT_TRUE(WriteFileAtomic(dir / "cm_bad.json", R"({"carry": {"max_width_px": -5}})"));
@@ -395,6 +412,14 @@ TEST(AnalyzeConfig, CameraMotionAndCarryKeys) {
   const Status s = bad.Validate();
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message.find("max_width_px"), std::string::npos) << s.error().message;
+  ASSERT_TRUE(WriteFileAtomic(dir / "cm_bad2.json", R"({"camera_motion": {"refill_fraction": 1.5}})"));
+  AnalyzeOptions bad2;
+  bad2.video = "v.mp4";
+  bad2.out_dir = "out";
+  ASSERT_TRUE(LoadAnalyzeConfig((dir / "cm_bad2.json").string(), &bad2));
+  const Status s2 = bad2.Validate();
+  ASSERT_FALSE(s2);
+  EXPECT_NE(s2.error().message.find("refill_fraction"), std::string::npos) << s2.error().message;
 }
 
 TEST(AnalyzeConfig, InvalidInput) {

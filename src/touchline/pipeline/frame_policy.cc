@@ -1,5 +1,6 @@
 #include "touchline/pipeline/frame_policy.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace touchline {
@@ -14,6 +15,9 @@ Status FramePolicyOptions::Validate() const {
   if (auto_calibration_interval_frames < 1) {
     return InvalidArgument("analyze: auto_calibration_interval_frames must be >= 1");
   }
+  if (auto_calibration_max_interval_frames < 1) {
+    return InvalidArgument("analyze: auto_calibration_max_interval_frames must be >= 1");
+  }
   if (line_search_every_tries < 0) {
     return InvalidArgument("analyze: line_search_every_tries must be >= 0 (0: never)");
   }
@@ -23,6 +27,14 @@ Status FramePolicyOptions::Validate() const {
 }
 
 FramePolicy::FramePolicy(FramePolicyOptions options) : options_(options) {}
+
+int FramePolicy::CalibrationTryGap() const {
+  const int n = options_.auto_calibration_interval_frames;
+  const int m = std::max(n, options_.auto_calibration_max_interval_frames);
+  long long gap = n;
+  for (int k = 1; k < failed_tries_ && gap < m; ++k) gap *= 2;
+  return static_cast<int>(std::min<long long>(gap, m));
+}
 
 void FramePolicy::PlanDetection(FrameWork* work) {
   const double t = work->frame.time_ms;
@@ -61,16 +73,16 @@ void FramePolicy::PlanCalibration(FrameWork* work) {
   if (p.drop_calibration) misaligned_frames_ = 0;
   p.try_lines = options_.auto_calibration &&
                 (work->cut || frames_since_lines_ < 0 ||
-                 frames_since_lines_ >= options_.auto_calibration_interval_frames);
+                 frames_since_lines_ >= CalibrationTryGap());
   p.lines_first = work->cut;
-  // The line search on failed tries 0, N, 3N, 7N, 15N, ... (N =
+  // The line search on failed tries N, 3N, 7N, 15N, ... (N =
   // line_search_every_tries): the gap doubles after each search that did
   // not calibrate either, so a view that never calibrates (a fixed fish-eye
   // camera, a long close-up) costs a few searches, not one every N tries
   // for the whole match.
   const int n = options_.line_search_every_tries;
   p.line_search = false;
-  if (n > 0 && failed_tries_ % n == 0) {
+  if (n > 0 && failed_tries_ > 0 && failed_tries_ % n == 0) {
     const long long k = failed_tries_ / n + 1;
     p.line_search = (k & (k - 1)) == 0;
   }

@@ -16,15 +16,24 @@
 //    calibration (--calibration). A calibration misaligned for more than
 //    max_misaligned_frames frames in a row is dropped. While uncalibrated,
 //    calibration from the pitch lines alone is tried right after a cut and
-//    otherwise at most every auto_calibration_interval_frames frames; after
-//    a cut the lines are tried before the last homography (which belongs to
-//    another view), after a loss within a shot the last homography first.
-//    A try is the landmark model, backed by the line search on the shot's
-//    first try and then after N, 3N, 7N, 15N, ... failed tries (N =
-//    line_search_every_tries; the gap doubles each time): the line search
-//    costs a few tenths of a second of both cores a try, and views it cannot
-//    calibrate, such as close-ups or a fixed fish-eye camera, would
-//    otherwise cost that every N tries for as long as they last; 0: never.
+//    otherwise at most every auto_calibration_interval_frames frames (N);
+//    while tries keep failing in a shot the gap doubles, N after the first,
+//    2N after the second, up to auto_calibration_max_interval_frames (M,
+//    a second at 25 fps): a view the calibration cannot read (a close-up, a
+//    fixed fish-eye camera) costs a model try a second, not one every N
+//    frames, and a view that becomes readable within a shot waits at most M
+//    frames. After a cut the lines are tried before the last homography
+//    (which belongs to another view), after a loss within a shot the last
+//    homography first; a cut or a success restarts the gaps at N.
+//    A try is the landmark model, backed by the line search after N, 3N,
+//    7N, 15N, ... failed tries in the shot (N = line_search_every_tries;
+//    the gap doubles each time; 0: never): the fallback for a view the
+//    model keeps failing on. It costs a few tenths of a second of both
+//    cores a try; on a shot's first try it added no correct calibration on
+//    the 452 pitch-keypoints train and valid images (bench/RESULTS.md,
+//    seventh session), and views it cannot calibrate either, such as
+//    close-ups or a fixed fish-eye camera, would otherwise cost that every
+//    N tries for as long as they last.
 //  - What a cut resets (each stage's OnCut): the player tracker and its
 //    per-track speed state, the camera-motion and flow state, the pitch
 //    calibration, the ball track, the annotated video's trails; the next
@@ -51,9 +60,12 @@ struct FramePolicyOptions {
   // frames (each try costs about a second on a CPU); false: never.
   bool auto_calibration = true;
   int auto_calibration_interval_frames = 12;
+  // The gap between failed tries in a shot doubles up to this many frames
+  // (at least auto_calibration_interval_frames; equal to it: no doubling).
+  int auto_calibration_max_interval_frames = 25;
   // While a shot stays uncalibrated, the line search backs up the landmark
-  // model on the shot's first try and then after N, 3N, 7N, ... failed
-  // tries (N = this; the gap doubles); the other tries use the model alone.
+  // model after N, 3N, 7N, ... failed tries (N = this; the gap doubles);
+  // the other tries use the model alone.
   int line_search_every_tries = 10;  // 0: never.
   // A second at 25 fps of bad alignment: stop trusting the calibration.
   int max_misaligned_frames = 25;
@@ -77,6 +89,9 @@ class FramePolicy {
   void ObserveCalibration(const FrameWork& work);
 
   long long detections_planned() const { return detections_planned_; }
+  // Frames to wait, uncalibrated, after a try before the next one: N, 2N,
+  // 4N, ... after 1, 2, 3, ... failed tries in the shot, at most M.
+  int CalibrationTryGap() const;
 
   // The calibration half's state for a checkpoint (math/state_io.h). The
   // detection half is not saved: it runs ahead in the decode thread, and a

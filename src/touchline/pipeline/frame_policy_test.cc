@@ -143,11 +143,13 @@ TEST(FramePolicy, AfterACutTheLinesComeFirstAndAreDueAtOnce) {
 }
 
 // A shot the image calibration keeps failing on: every try runs the
-// landmark model, the line search only on the first and after 4, 12, 28, ...
-// failed tries; a cut starts the count again, and so does a success.
-TEST(FramePolicy, TheLineSearchBacksUpTheModelOnTheFirstTryThenAtDoublingGaps) {
+// landmark model, the line search only after 4, 12, 28, ... failed tries
+// (never on the first: it added no correct calibration there); a cut starts
+// the count again, and so does a success.
+TEST(FramePolicy, TheLineSearchBacksUpTheModelAfterFailedTriesAtDoublingGaps) {
   FramePolicyOptions o;
-  o.auto_calibration_interval_frames = 1;  // A try every other frame.
+  o.auto_calibration_interval_frames = 1;  // A try every other frame,
+  o.auto_calibration_max_interval_frames = 1;  // the gap never doubling.
   o.line_search_every_tries = 4;
   FramePolicy policy(o);
   std::vector<bool> search;
@@ -179,11 +181,13 @@ TEST(FramePolicy, TheLineSearchBacksUpTheModelOnTheFirstTryThenAtDoublingGaps) {
   };
   for (int i = 0; i < 6; ++i) try_once(false, false);  // Tries 1-6 fail.
   try_once(true, false);                               // A cut: a new shot.
-  try_once(false, false);
-  try_once(false, true);   // Calibrated, then lost.
-  try_once(false, false);  // The count starts again.
-  EXPECT_EQ(search,
-            (std::vector<bool>{true, false, false, false, true, false, true, false, false, true}));
+  for (int i = 0; i < 4; ++i) try_once(false, false);  // 4 failed since the cut.
+  try_once(false, true);                               // Calibrated, then lost.
+  for (int i = 0; i < 5; ++i) try_once(false, false);  // The count starts again.
+  EXPECT_EQ(search, (std::vector<bool>{false, false, false, false, true, false,  // the 5th
+                                       false, false, false, false, true,         // after the cut
+                                       false,                                    // success
+                                       false, false, false, false, true}));
   // 0: the landmark model alone, never the line search (real time).
   o.line_search_every_tries = 0;
   FramePolicy never(o);
@@ -195,9 +199,10 @@ TEST(FramePolicy, TheLineSearchBacksUpTheModelOnTheFirstTryThenAtDoublingGaps) {
     w.calibration_step = CalibrationStep::kFromLines;
     never.ObserveCalibration(w);
   }
-  // A shot that never calibrates: the gap doubles after each search (tries
-  // 0, 4, 12, 28 with N = 4), so a fixed camera the line search cannot read
-  // costs a handful of searches, not one every 4 tries all match long.
+  // A shot that never calibrates: the gap doubles after each search (after
+  // 4, 12, 28 failed tries with N = 4), so a fixed camera the line search
+  // cannot read costs a handful of searches, not one every 4 tries all
+  // match long.
   o.line_search_every_tries = 4;
   FramePolicy doubling(o);
   search.clear();
@@ -216,16 +221,69 @@ TEST(FramePolicy, TheLineSearchBacksUpTheModelOnTheFirstTryThenAtDoublingGaps) {
     between.calibration_step = CalibrationStep::kLastFailed;
     doubling.ObserveCalibration(between);
   }
-  EXPECT_EQ(searched, (std::vector<int>{0, 4, 12, 28}));
+  EXPECT_EQ(searched, (std::vector<int>{4, 12, 28}));
+  // N = 1: after 1, 3, 7, ... failed tries, never on a shot's first.
   o.line_search_every_tries = 1;
   FramePolicy every(o);
-  for (int i = 0; i < 3; ++i) {
-    FrameWork w = At(i, 25, /*cut=*/i > 0);
+  searched.clear();
+  for (int i = 0; i < 10; ++i) {
+    FrameWork w = At(2 * i, 25, /*cut=*/i == 0);
     every.PlanCalibration(&w);
-    EXPECT_TRUE(w.plan.line_search) << i;
+    ASSERT_TRUE(w.plan.try_lines) << i;
+    if (w.plan.line_search) searched.push_back(i);
     w.calibration_step = CalibrationStep::kFromLines;
     every.ObserveCalibration(w);
+    FrameWork between = At(2 * i + 1, 25);
+    every.PlanCalibration(&between);
+    between.calibration_step = CalibrationStep::kLastFailed;
+    every.ObserveCalibration(between);
   }
+  EXPECT_EQ(searched, (std::vector<int>{1, 3, 7}));
+}
+
+// A shot the calibration keeps failing on: the frames waited between tries
+// double from N up to M (N 12, M 25: tries at frames 0, 13, 38, 64, 90,
+// ...); a success restarts the gaps at N, and so does a cut.
+TEST(FramePolicy, FailedTriesBackOffUpToTheMaximumGap) {
+  FramePolicyOptions o;
+  o.auto_calibration_interval_frames = 12;
+  o.auto_calibration_max_interval_frames = 25;
+  FramePolicy policy(o);
+  std::vector<int> tried;
+  // Every try fails but the 7th, whose calibration is lost on the next
+  // frame; a cut at frame 250.
+  for (int i = 0; i < 320; ++i) {
+    FrameWork w = At(i, 25, /*cut=*/i == 250);
+    policy.PlanCalibration(&w);
+    if (w.plan.try_lines) {
+      tried.push_back(i);
+      w.calibration_step = CalibrationStep::kFromLines;
+      w.calibration.valid = tried.size() == 7;
+    } else {
+      w.calibration_step = CalibrationStep::kLastFailed;
+    }
+    policy.ObserveCalibration(w);
+    if (i == 100) EXPECT_EQ(policy.CalibrationTryGap(), 25);
+  }
+  EXPECT_EQ(tried, (std::vector<int>{0, 13, 38, 64, 90, 116, 142,  // 12, 24, then 25 waited
+                                     155, 168, 193, 219, 245,       // after the success
+                                     250, 263, 288, 314}));         // the cut
+  // M = N: a try every N frames, as before the back-off.
+  o.auto_calibration_max_interval_frames = 12;
+  FramePolicy flat(o);
+  tried.clear();
+  for (int i = 0; i < 60; ++i) {
+    FrameWork w = At(i, 25);
+    flat.PlanCalibration(&w);
+    if (w.plan.try_lines) tried.push_back(i);
+    w.calibration_step =
+        w.plan.try_lines ? CalibrationStep::kFromLines : CalibrationStep::kLastFailed;
+    flat.ObserveCalibration(w);
+  }
+  EXPECT_EQ(tried, (std::vector<int>{0, 13, 26, 39, 52}));
+  o.auto_calibration_max_interval_frames = 0;
+  EXPECT_NE(o.Validate().error().message.find("auto_calibration_max_interval_frames"),
+            std::string::npos);
 }
 
 TEST(FramePolicy, InvalidInputNamesTheField) {

@@ -29,8 +29,12 @@ Result<cv::Mat> ShrunkGray(const cv::Mat& image, double downscale, std::string_v
 }
 
 // Motion between already shrunk gray frames; boxes in full-resolution pixels.
+// `carried` (may be null) are corners of `prev` to follow instead of finding
+// new ones when enough of them lie on the background; on return it holds
+// the inliers where they landed in `cur` (empty: find afresh next time).
 Result<CameraMotionEstimate> EstimateShrunk(const cv::Mat& prev, const cv::Mat& cur, const std::vector<Box>& boxes,
-                                            const CameraMotionOptions& o, double factor) {
+                                            const CameraMotionOptions& o, double factor,
+                                            std::vector<cv::Point2f>* carried = nullptr) {
   if (prev.size() != cur.size()) {
     return InvalidArgument(fmt::format("camera motion: frame size changed from {}x{} to {}x{} (shrunk)", prev.cols,
                                        prev.rows, cur.cols, cur.rows));
@@ -51,7 +55,18 @@ Result<CameraMotionEstimate> EstimateShrunk(const cv::Mat& prev, const cv::Mat& 
     if (r.area() > 0) mask(r).setTo(0);
   }
   std::vector<cv::Point2f> from;
-  cv::goodFeaturesToTrack(prev, from, o.max_corners, o.quality_level, o.min_distance_px, mask, 3, false, 0.04);
+  if (carried != nullptr) {
+    // The carried corners that are still on the background of `prev`.
+    for (const cv::Point2f& p : *carried) {
+      const int x = static_cast<int>(p.x), y = static_cast<int>(p.y);
+      if (x >= 0 && y >= 0 && x < mask.cols && y < mask.rows && mask.at<unsigned char>(y, x)) from.push_back(p);
+    }
+    carried->clear();
+    if (static_cast<double>(from.size()) < o.refill_fraction * o.max_corners) from.clear();
+  }
+  if (from.empty()) {
+    cv::goodFeaturesToTrack(prev, from, o.max_corners, o.quality_level, o.min_distance_px, mask, 3, false, 0.04);
+  }
   if (static_cast<int>(from.size()) < o.min_inliers) return est;
   std::vector<cv::Point2f> to;
   std::vector<unsigned char> status;
@@ -71,6 +86,11 @@ Result<CameraMotionEstimate> EstimateShrunk(const cv::Mat& prev, const cv::Mat& 
   if (m.empty()) return est;
   est.inliers = cv::countNonZero(inlier_mask);
   if (est.inliers < o.min_inliers) return est;
+  if (carried != nullptr && o.refill_fraction < 1.0) {
+    for (size_t i = 0; i < b.size(); ++i) {
+      if (inlier_mask[i]) carried->push_back(b[i]);
+    }
+  }
   // Shrinking is x_small = s x, so the full-resolution transform keeps the
   // linear part and scales the translation back up.
   est.image_from_previous = cv::Matx23d(m.at<double>(0, 0), m.at<double>(0, 1), m.at<double>(0, 2) * factor,
@@ -101,6 +121,7 @@ Status CameraMotionOptions::Validate() const {
     return bad("ransac_threshold_px", ransac_threshold_px, "> 0");
   }
   if (min_inliers < 3) return bad("min_inliers", min_inliers, ">= 3");
+  if (!(refill_fraction >= 0 && refill_fraction <= 1)) return bad("refill_fraction", refill_fraction, "in [0, 1]");
   return OkStatus();
 }
 
@@ -129,11 +150,12 @@ Result<CameraMotionEstimate> CameraMotionTracker::Process(const cv::Mat& frame, 
   CameraMotionEstimate est;
   if (!previous_.empty()) {
     try {
-      TL_ASSIGN_OR_RETURN(est, EstimateShrunk(previous_, cur, previous_boxes_, options_, factor));
+      TL_ASSIGN_OR_RETURN(est, EstimateShrunk(previous_, cur, previous_boxes_, options_, factor, &corners_));
     } catch (const cv::Exception& e) {
       return InternalError(fmt::format("camera motion: OpenCV: {}", e.what()));
     }
   }
+  if (previous_.size() != cur.size()) corners_.clear();
   previous_ = cur;
   previous_boxes_ = boxes;
   return est;

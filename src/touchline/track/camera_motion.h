@@ -41,6 +41,12 @@ struct CameraMotionOptions {
   double ransac_threshold_px = 3.0;
   // Fewer RANSAC inliers than this gives no estimate (identity is then used).
   int min_inliers = 12;
+  // CameraMotionTracker only: the RANSAC inliers of one frame pair, where
+  // they landed, are the next pair's corners (as a KLT tracker keeps its
+  // features), and Shi-Tomasi corners are found afresh only when fewer than
+  // this fraction of max_corners remain (1: every frame, as BoT-SORT).
+  // Corner finding is about a third of the estimate's cost.
+  double refill_fraction = 1.0;
   Status Validate() const;
 };
 
@@ -65,7 +71,8 @@ Result<CameraMotionEstimate> EstimateCameraMotion(const cv::Mat& previous, const
                                                   const std::vector<Box>& previous_boxes,
                                                   const CameraMotionOptions& options);
 
-// Keeps the previous frame between calls.
+// Keeps the previous frame (and, with refill_fraction < 1, the corners
+// followed into it) between calls.
 class CameraMotionTracker {
  public:
   explicit CameraMotionTracker(const CameraMotionOptions& options) : options_(options) {}
@@ -74,17 +81,25 @@ class CameraMotionTracker {
   // frame's detections, masked when this frame becomes the previous one.
   Result<CameraMotionEstimate> Process(const cv::Mat& frame, const std::vector<Box>& boxes);
   // Forget the previous frame (camera cut).
-  void Reset() { previous_.release(); }
-  // The previous frame and boxes, for a checkpoint (math/state_io.h).
+  void Reset() {
+    previous_.release();
+    corners_.clear();
+  }
+  // Corners carried into the previous frame (shrunk pixels); empty when the
+  // next call finds them afresh.
+  const std::vector<cv::Point2f>& carried_corners() const { return corners_; }
+  // The previous frame, boxes and corners, for a checkpoint (math/state_io.h).
   void SaveState(StateWriter& out) const {
     out.Section("camera_motion");
     out.Mat(previous_);
     out.PodVector(previous_boxes_);
+    out.PodVector(corners_);
   }
   Status LoadState(StateReader& in) {
     in.Section("camera_motion");
     in.Mat(&previous_);
     in.PodVector(&previous_boxes_);
+    in.PodVector(&corners_);
     return in.status();
   }
 
@@ -92,6 +107,7 @@ class CameraMotionTracker {
   CameraMotionOptions options_;
   cv::Mat previous_;  // Downscaled gray.
   std::vector<Box> previous_boxes_;
+  std::vector<cv::Point2f> corners_;  // In previous_, to follow next (refill_fraction < 1).
 };
 
 }  // namespace touchline

@@ -1,6 +1,7 @@
 #include "touchline/track/camera_motion.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -143,6 +144,51 @@ TEST(CameraMotion, NominalRealBroadcastClipIsConsistent) {
     max_translation = std::max(max_translation, std::hypot(ab->image_from_previous(0, 2), ab->image_from_previous(1, 2)));
   }
   EXPECT_GT(max_translation, 0.5) << "the clip pans; a zero estimate would pass the consistency check";
+}
+
+// Corners followed from frame to frame (refill_fraction 0.5) against corners
+// found afresh on every frame (BoT-SORT, refill_fraction 1) on the real
+// panning broadcast clip: the estimated motion is the same within a pixel
+// at the frame's corners on every frame pair, and the corners are found
+// afresh on a minority of the frames.
+TEST(CameraMotion, NominalFollowedCornersGiveTheFreshCornersMotion) {
+  FrameSourceOptions vo;
+  vo.uri = testing::RequireData("videos/dfl-bundesliga-08fd33_4/08fd33_4.mp4").string();
+  auto source = FrameSource::Create(vo);
+  ASSERT_TRUE(source) << source.error().ToString();
+  CameraMotionOptions fresh_options;
+  fresh_options.max_corners = 500;
+  CameraMotionOptions followed_options = fresh_options;
+  followed_options.refill_fraction = 0.5;
+  CameraMotionTracker fresh(fresh_options), followed(followed_options);
+  int pairs = 0, refills = 0;
+  double worst = 0, moved = 0;
+  for (int i = 0; i < 60; ++i) {
+    auto f = (*source)->Next();
+    ASSERT_TRUE(f && f->has_value());
+    const cv::Mat& image = (*f)->image;
+    const bool will_refill = followed.carried_corners().empty();
+    auto a = fresh.Process(image, {});
+    auto b = followed.Process(image, {});
+    ASSERT_TRUE(a && b);
+    if (i == 0) continue;
+    ASSERT_TRUE(a->valid && b->valid) << "frame " << i;
+    ++pairs;
+    refills += will_refill ? 1 : 0;
+    for (cv::Vec3d p : {cv::Vec3d(0, 0, 1), cv::Vec3d(image.cols, 0, 1), cv::Vec3d(0, image.rows, 1),
+                        cv::Vec3d(image.cols, image.rows, 1)}) {
+      const cv::Vec2d pa = a->image_from_previous * p, pb = b->image_from_previous * p;
+      worst = std::max(worst, cv::norm(pa - pb));
+      moved = std::max(moved, cv::norm(pa - cv::Vec2d(p[0], p[1])));
+    }
+  }
+  std::printf("followed corners: %d pairs, %d found afresh, worst corner difference %.3f px, largest motion %.2f px\n",
+              pairs, refills, worst, moved);
+  EXPECT_LT(worst, 1.0);
+  EXPECT_GT(moved, 2.0) << "the clip pans";
+  EXPECT_LT(refills, pairs / 3);
+  followed.Reset();
+  EXPECT_TRUE(followed.carried_corners().empty());
 }
 
 TEST(CameraMotion, DegenerateTexturelessFrameGivesNoEstimate) {

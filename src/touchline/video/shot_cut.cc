@@ -42,11 +42,25 @@ Result<ShotCutMeasure> ShotCutDetector::Push(const cv::Mat& bgr) {
   // image is reduced again from it): a 1080p frame is read once, not twice.
   // The reduction is by a whole factor (at most 256 px wide), which is
   // OpenCV's fast area path: 1920x1080 -> 240x135 takes a third of the
-  // time of 256x144.
+  // time of 256x144. A power-of-two factor is taken as halvings (the same
+  // block means, up to rounding), which OpenCV does fastest: 1.8 -> 0.8 ms
+  // for 1920x1080 -> 240x135 (bench/RESULTS.md, seventh session).
   cv::Mat small, gray, hsv, hist, mid;
   const int factor = (bgr.cols + 255) / 256;
-  cv::resize(bgr, mid, cv::Size(std::max(1, bgr.cols / factor), std::max(1, bgr.rows / factor)), 0,
-             0, cv::INTER_AREA);
+  const cv::Size target(std::max(1, bgr.cols / factor), std::max(1, bgr.rows / factor));
+  mid = bgr;
+  int left = factor;
+  while (left % 2 == 0 && mid.cols % 2 == 0 && mid.rows % 2 == 0) {
+    cv::Mat half;
+    cv::resize(mid, half, cv::Size(mid.cols / 2, mid.rows / 2), 0, 0, cv::INTER_AREA);
+    mid = half;
+    left /= 2;
+  }
+  if (mid.size() != target) {
+    cv::Mat reduced;
+    cv::resize(mid, reduced, target, 0, 0, cv::INTER_AREA);
+    mid = reduced;
+  }
   const double scale = static_cast<double>(options_.structure_width_px) / bgr.cols;
   const int h = std::max(8, static_cast<int>(bgr.rows * scale + 0.5));
   cv::resize(mid, small, cv::Size(options_.structure_width_px, h), 0, 0, cv::INTER_AREA);
