@@ -290,9 +290,20 @@ def build_model(onnx_path, act="silu"):
 
 
 def export(model, path, w, h):
+    """ONNX for OpenCV DNN: PyTorch's export, then the exact rewrites of
+    rewrite_onnx.py (the Focus stem as one 6x6 stride-2 convolution, SPP as
+    cascaded 5x5 pools), which OpenCV 4.6 runs about a third faster."""
+    import onnx
+    import rewrite_onnx
     model.eval()
     torch.onnx.export(model, torch.zeros(1, 3, h, w), path, opset_version=11,
                       input_names=["images"], output_names=["output"])
+    graph = onnx.load(path)
+    if not rewrite_onnx.fuse(graph):
+        raise SystemExit("export: the Focus stem was not found in the export")
+    rewrite_onnx.cascade_spp(graph)
+    onnx.checker.check_model(graph)
+    onnx.save(graph, path)
 
 
 def main():

@@ -3,7 +3,7 @@ a real frame: the raw output tensor against OpenCV DNN (cv2.dnn, the runtime
 Touchline uses), and the decoded boxes against `touchline detect` (the C++
 letterbox + YOLOX decode + NMS).
 
-    /usr/bin/python3 train/detector/verify.py [--onnx M] [--pt best.pt] [--classes 80|4] \
+    /usr/bin/python3 train/detector/verify.py [--onnx M] [--pt best.pt] [--classes 80|4] [--act relu] \
         [--image frame.png] [--touchline build/src/touchline/exe/touchline]
 
 Without --pt the PyTorch model gets the ONNX file's own weights (the check
@@ -36,6 +36,7 @@ def main():
     ap.add_argument("--pt", default="")
     ap.add_argument("--card", default="")
     ap.add_argument("--classes", type=int, default=80)
+    ap.add_argument("--act", default="", help="silu or relu (default: the checkpoint's; without --pt silu, the COCO file's)")
     ap.add_argument("--image", default="")
     ap.add_argument("--size", default="960x544")
     ap.add_argument("--conf", type=float, default=0.3)
@@ -46,7 +47,8 @@ def main():
 
     ck = torch.load(args.pt) if args.pt else None
     # The checkpoint says its activation (train.py --act); the COCO file is SiLU.
-    model = YOLOX(args.classes, act=ck.get("act", "silu") if ck else "silu").eval()
+    act = args.act or (ck.get("act", "silu") if ck else "silu")
+    model = YOLOX(args.classes, act=act).eval()
     if ck:
         model.load_state_dict(ck["model"])
     else:

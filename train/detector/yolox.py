@@ -217,7 +217,14 @@ def load_onnx_weights(model, onnx_path, skip_classes=False):
     names = {m: n for n, m in model.named_modules()}
     coco_cls = []
     for conv, (wname, bname) in zip(order, onnx_convs):
-        w, b = torch.from_numpy(init[wname].copy()), torch.from_numpy(init[bname].copy())
+        w_np = init[wname]
+        if w_np.ndim == 4 and w_np.shape[2:] == (6, 6) and tuple(conv.weight.shape[2:]) == (3, 3) \
+                and w_np.shape[1] * 4 == conv.weight.shape[1]:
+            # A stem rewritten by rewrite_onnx.py (one 6x6 stride-2 conv):
+            # back to the Focus conv's weight.
+            from rewrite_onnx import strided_weight_to_focus
+            w_np = strided_weight_to_focus(w_np)
+        w, b = torch.from_numpy(w_np.copy()), torch.from_numpy(init[bname].copy())
         if ".cls_preds." in "." + names[conv] + "." and (skip_classes or w.shape != conv.weight.shape):
             coco_cls.append((w, b))
             continue
