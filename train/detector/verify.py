@@ -52,7 +52,7 @@ def main():
     if ck:
         model.load_state_dict(ck["model"])
     else:
-        load_onnx_weights(model, args.onnx)
+        load_onnx_weights(model, args.onnx, trailing_ok=True)
     tmp = tempfile.mkdtemp()
     image_path = args.image
     if not image_path:
@@ -69,7 +69,11 @@ def main():
     blob = lb.transpose(2, 0, 1)[None].astype(np.float32)
     net = cv2.dnn.readNetFromONNX(args.onnx)
     net.setInput(blob)
-    ref = net.forward()
+    # A file with a ball head (ball_head.py) has a second, 4-D output: the
+    # detector's is the 3-D one; the head is checked by ball_head.py --export.
+    outs = net.forward(net.getUnconnectedOutLayersNames())
+    ref = next(o for o in outs if o.ndim == 3)
+    ball_head = any(o.ndim == 4 for o in outs)
     with torch.no_grad():
         out = model(torch.from_numpy(blob)).numpy()
     tensor_diff = float(np.abs(ref - out).max())
@@ -82,6 +86,9 @@ def main():
         cmd += ["--card", args.card]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     cc = json.loads(open(os.path.join(tmp, "d.jsonl")).readline())["detections"]
+    if ball_head:  # Touchline's balls come from the head there.
+        cc = [d for d in cc if d.get("role") != "ball"]
+        py = py[py[:, 0] != 0]
     # Match each C++ box to the nearest Python box.
     worst, unmatched = 0.0, 0
     for d in cc:

@@ -189,7 +189,7 @@ class YOLOX(nn.Module):
         return self.head(self.backbone(x), raw)
 
 
-def load_onnx_weights(model, onnx_path, skip_classes=False):
+def load_onnx_weights(model, onnx_path, skip_classes=False, trailing_ok=False):
     """Copies the ONNX file's convolution weights into `model`, in graph order.
 
     The exported graph lists its Conv nodes in the order the original model
@@ -197,6 +197,8 @@ def load_onnx_weights(model, onnx_path, skip_classes=False):
     Conv node's (weight, bias) initializers are the k-th conv's. Every shape
     is checked. skip_classes: leave cls_preds as they are (a different class
     count); their COCO weights are returned for initialising new classes.
+    trailing_ok: the file may hold more Conv nodes after the model's own (a
+    ball head, ball_head.py, runs after the detector); they are not read.
     """
     import onnx
     from onnx import numpy_helper
@@ -212,6 +214,8 @@ def load_onnx_weights(model, onnx_path, skip_classes=False):
         model(torch.zeros(1, 3, 64, 64))
     for h in hooks:
         h.remove()
+    if trailing_ok and len(onnx_convs) > len(order):
+        onnx_convs = onnx_convs[:len(order)]
     if len(order) != len(onnx_convs):
         raise ValueError(f"{onnx_path}: {len(onnx_convs)} Conv nodes, the model has {len(order)}")
     names = {m: n for n, m in model.named_modules()}

@@ -66,6 +66,10 @@ class DnnDetector : public Detector {
   cv::Size input_size_;
   std::vector<std::string> output_names_;
   DecodeParams decode_;
+  // The ball head's output among the network's (ModelCard::ball_head_stride);
+  // -1: none.
+  int ball_output_ = -1;
+  int ball_class_ = -1;
   DetectorTiming timing_;
   cv::Mat scratch_;
   cv::Mat blob_;
@@ -106,6 +110,21 @@ Status DnnDetector::Initialize(std::optional<ModelCard> card, cv::Size default_s
                                    e.what()));
   }
   const std::vector<int> strides = card ? card->strides : std::vector<int>{8, 16, 32};
+  ball_output_ = -1;
+  if (card && card->ball_head_stride > 0) {
+    for (size_t i = 0; i < outputs.size(); ++i) {
+      if (IsBallHeadOutput(outputs[i], card->ball_head_stride, input_size_)) {
+        ball_output_ = static_cast<int>(i);
+      }
+    }
+    if (ball_output_ < 0) {
+      return Unsupported(fmt::format(
+          "{}: the model card gives a ball head at stride {} but no output is [1,5,{},{}]",
+          options_.model_path, card->ball_head_stride, input_size_.height / card->ball_head_stride,
+          input_size_.width / card->ball_head_stride));
+    }
+    outputs.erase(outputs.begin() + ball_output_);
+  }
   auto guess = DetectLayout(outputs, input_size_, strides,
                             card ? card->layout : ModelLayout::kAuto, darknet);
   if (!guess) return std::unexpected(guess.error().WithContext(options_.model_path));
@@ -137,6 +156,13 @@ Status DnnDetector::Initialize(std::optional<ModelCard> card, cv::Size default_s
   }
   card->layout = layout_;
   card_ = std::move(*card);
+  ball_class_ = -1;
+  for (size_t k = 0; k < card_.class_roles.size() && ball_output_ >= 0; ++k) {
+    if (card_.class_roles[k] == Role::kBall) {
+      ball_class_ = static_cast<int>(k);
+      break;
+    }
+  }
 
   decode_.layout = layout_;
   decode_.input_size_px = input_size_;
@@ -169,7 +195,19 @@ Result<std::vector<Detection>> DnnDetector::RunPass(const cv::Mat& frame, const 
     return InternalError(fmt::format("{}: forward pass failed: {}", options_.model_path, e.what()));
   }
   const double t2 = NowMs();
+  std::vector<Detection> balls;
+  if (ball_output_ >= 0) {
+    // The ball head's balls replace the main output's (model_card.h).
+    TL_ASSIGN_OR_RETURN(balls, DecodeBallHead(outputs[static_cast<size_t>(ball_output_)],
+                                              card_.ball_head_stride, input_size_, ball_class_,
+                                              decode_.class_min_score[static_cast<size_t>(ball_class_)]));
+    outputs.erase(outputs.begin() + ball_output_);
+  }
   TL_ASSIGN_OR_RETURN(std::vector<Detection> detections, DecodeYoloOutputs(outputs, decode_));
+  if (ball_output_ >= 0) {
+    std::erase_if(detections, [](const Detection& d) { return d.role == Role::kBall; });
+    detections.insert(detections.end(), balls.begin(), balls.end());
+  }
   for (Detection& d : detections) {
     d.box = transform.FrameFromInput(d.box);
     d.box.x_px += region.x;

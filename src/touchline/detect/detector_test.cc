@@ -217,6 +217,25 @@ TEST(Detector, InvalidInputCardClassCountAndEmptyImage) {
   EXPECT_TRUE((*detector)->Detect(cv::Mat(100, 200, CV_8UC3, cv::Scalar(128, 128, 128))).has_value());
 }
 
+// A card that gives a ball head (ball_head_stride) for a model without the
+// [1,5,H/s,W/s] output is refused, naming the shape it looked for.
+TEST(Detector, InvalidInputCardGivesABallHeadTheModelLacks) {
+  const fs::path dir = testing::TempDir();
+  Json card = {{"layout", "yolox"}, {"classes", CocoClassNames()}, {"ball_head_stride", 8}};
+  std::ofstream(dir / "head.json") << card.dump();
+  DetectorOptions options;
+  options.model_path = testing::RequireModel("yolox-nano-coco/yolox_nano.onnx").string();
+  options.input_width_px = 320;
+  options.input_height_px = 192;
+  options.card_path = (dir / "head.json").string();
+  auto detector = Detector::Create(options);
+  ASSERT_FALSE(detector.has_value());
+  EXPECT_NE(detector.error().message.find("ball head at stride 8"), std::string::npos)
+      << detector.error().message;
+  EXPECT_NE(detector.error().message.find("[1,5,24,40]"), std::string::npos)
+      << detector.error().message;
+}
+
 TEST(DetectorOptions, InvalidInput) {
   DetectorOptions o;
   EXPECT_NE(o.Validate().error().message.find("model_path"), std::string::npos);
@@ -276,6 +295,63 @@ TEST(Detector, CommittedSoccerModelFindsPlayersAndTheBall) {
   }
   ASSERT_EQ(frames_with_ball, 3);
   EXPECT_GE(balls_found, 2);
+}
+
+// The committed ball-head model (models/yolox-nano-soccer-ballhead: the
+// default detector plus a centre-heatmap ball head, card beside it) on five
+// valid frames whose ball is at a player's feet, where the default model's
+// YOLOX head scores it 0.00 (2e57b9_1_6, 2e57b9_3_10, 2e57b9_3_2,
+// 538438_9_8, 744b27_7_6): the head finds it, the default model does not.
+// The players come from the same YOLOX head in both files.
+TEST(Detector, CommittedBallHeadModelFindsTheBallAtAPlayersFeet) {
+  DetectorOptions head_options;
+  head_options.model_path =
+      (fs::path(DefaultDetectorModel()).parent_path().parent_path() /
+       "yolox-nano-soccer-ballhead" / "yolox_nano_soccer_ballhead.onnx")
+          .string();
+  head_options.role_min_score[Role::kBall] = 0.3f;
+  auto head = Detector::Create(head_options);
+  ASSERT_TRUE(head.has_value()) << head.error().ToString();
+  EXPECT_EQ((*head)->Card().ball_head_stride, 8);
+  DetectorOptions plain_options = head_options;
+  plain_options.model_path = DefaultDetectorModel();
+  auto plain = Detector::Create(plain_options);
+  ASSERT_TRUE(plain.has_value()) << plain.error().ToString();
+  auto found = [](const std::vector<Detection>& dets, const Box& ball) {
+    for (const auto& d : OnlyRole(dets, Role::kBall)) {
+      const Point2 c = d.box.Center(), g = ball.Center();
+      if (std::hypot(c.x - g.x, c.y - g.y) <= 8.0) return true;
+    }
+    return false;
+  };
+  auto dataset = OpenYoloDataset(testing::RequireData("football-players-detection"));
+  ASSERT_TRUE(dataset.has_value());
+  auto samples = dataset->Samples("valid");
+  ASSERT_TRUE(samples.has_value());
+  auto index_of = [&](std::string_view prefix) {
+    for (size_t i = 0; i < samples->size(); ++i) {
+      if ((*samples)[i].image_path.filename().string().starts_with(prefix)) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  int head_found = 0, plain_found = 0;
+  for (const char* name : {"2e57b9_1_6_", "2e57b9_3_10_", "2e57b9_3_2_", "538438_9_8_", "744b27_7_6_"}) {
+    const int index = index_of(name);
+    ASSERT_GE(index, 0) << name;
+    const LabelledFrame frame = LoadValidFrame(index);
+    ASSERT_FALSE(frame.image.empty());
+    ASSERT_EQ(frame.balls.size(), 1u) << index;
+    auto a = (*head)->Detect(frame.image);
+    auto b = (*plain)->Detect(frame.image);
+    ASSERT_TRUE(a.has_value() && b.has_value());
+    head_found += found(*a, frame.balls[0]) ? 1 : 0;
+    plain_found += found(*b, frame.balls[0]) ? 1 : 0;
+    // The person boxes are the same network's.
+    EXPECT_EQ(a->size() - OnlyRole(*a, Role::kBall).size(), b->size() - OnlyRole(*b, Role::kBall).size())
+        << index;
+  }
+  EXPECT_GE(head_found, 4);
+  EXPECT_LE(plain_found, 1);
 }
 
 }  // namespace

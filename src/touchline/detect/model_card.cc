@@ -1,5 +1,6 @@
 #include "touchline/detect/model_card.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -152,6 +153,14 @@ Status ModelCard::Validate() const {
     return InvalidArgument(fmt::format("{}: field 'pad_value': {} (must be in 0..255)", where,
                                        pad_value));
   }
+  if (ball_head_stride < 0) {
+    return InvalidArgument(fmt::format("{}: field 'ball_head_stride': {} (must be > 0, or 0: none)",
+                                       where, ball_head_stride));
+  }
+  if (ball_head_stride > 0 &&
+      std::find(class_roles.begin(), class_roles.end(), Role::kBall) == class_roles.end()) {
+    return InvalidArgument(where + ": field 'ball_head_stride': no class has the ball role");
+  }
   return OkStatus();
 }
 
@@ -211,6 +220,12 @@ Result<ModelCard> ParseModelCard(const Json& json, std::string_view source) {
       }
       card.strides.push_back(s.get<int>());
     }
+  }
+  if (json.contains("ball_head_stride")) {
+    if (!json["ball_head_stride"].is_number_integer()) {
+      return ParseError(where + ": field 'ball_head_stride': expected an integer");
+    }
+    card.ball_head_stride = json["ball_head_stride"].get<int>();
   }
   TL_ASSIGN_OR_RETURN(const Json* classes, JsonField(json, "classes", where));
   if (!classes->is_array() || classes->empty()) {

@@ -63,6 +63,12 @@ struct ModelCard {
   std::vector<Role> class_roles;
   // Minimum score per class (same length, or empty); NaN = no class-specific value.
   std::vector<float> class_min_score;
+  // A centre-heatmap ball head beside the YOLOX output (train/detector/
+  // ball_head.py): a second output 1 x 5 x H/s x W/s at this stride s (the
+  // sigmoid centre score, the sigmoid sub-cell offsets x and y, the log box
+  // width and height in cells). Its balls replace the main output's; 0 = no
+  // ball head.
+  int ball_head_stride = 0;
 
   int NumClasses() const { return static_cast<int>(class_names.size()); }
   // Field names in errors: "model card x.json: field 'classes'".

@@ -36,6 +36,11 @@ TEST(ModelCard, NominalExplicitRolesAndYoloxDefaults) {
   EXPECT_EQ(card->resize, ResizeMode::kLetterbox);
   EXPECT_DOUBLE_EQ(card->scale, 1.0);
   EXPECT_FALSE(card->swap_rb);
+  EXPECT_EQ(card->ball_head_stride, 0);
+  auto with_head = ParseJson(R"({"layout": "yolox", "classes": ["ball", "player"], "ball_head_stride": 8})");
+  auto head_card = ParseModelCard(*with_head, "h.json");
+  ASSERT_TRUE(head_card.has_value()) << head_card.error().ToString();
+  EXPECT_EQ(head_card->ball_head_stride, 8);
 }
 
 TEST(ModelCard, InvalidInputNamesField) {
@@ -50,6 +55,9 @@ TEST(ModelCard, InvalidInputNamesField) {
       {R"({"classes": ["a"], "std": [1, 0, 1]})", "'std'"},
       {R"({"classes": ["a"], "min_score": {"a": 2}})", "min_score.a"},
       {R"({"classes": ["a"], "swap_rb": "yes"})", "swap_rb"},
+      {R"({"classes": ["ball"], "ball_head_stride": -8})", "ball_head_stride"},
+      {R"({"classes": ["ball"], "ball_head_stride": "8"})", "ball_head_stride"},
+      {R"({"classes": ["player"], "ball_head_stride": 8})", "no class has the ball role"},
       {R"([1, 2])", "object"},
   };
   for (const auto& [text, expected] : cases) {

@@ -1,5 +1,6 @@
 #include "touchline/detect/yolo_decode.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -214,6 +215,65 @@ Result<std::vector<Detection>> DecodeYoloOutputs(const std::vector<cv::Mat>& out
       const float score = layout == ModelLayout::kDarknet ? best.score : r[4] * best.score;
       Push(out, params, best, score, r[0] * sx, r[1] * sy, r[2] * sx, r[3] * sy);
     }
+  }
+  return out;
+}
+
+bool IsBallHeadOutput(const cv::Mat& output, int stride, cv::Size input_size_px) {
+  return stride > 0 && output.dims == 4 && output.size[0] == 1 && output.size[1] == 5 &&
+         output.size[2] == input_size_px.height / stride &&
+         output.size[3] == input_size_px.width / stride && output.type() == CV_32F;
+}
+
+Result<std::vector<Detection>> DecodeBallHead(const cv::Mat& output, int stride,
+                                              cv::Size input_size_px, int class_id,
+                                              float min_score) {
+  if (!IsBallHeadOutput(output, stride, input_size_px)) {
+    return InvalidArgument(fmt::format(
+        "ball head output {} does not fit an input of {}x{} at stride {} (expected [1,5,{},{}] "
+        "float)",
+        ShapeString(output), input_size_px.width, input_size_px.height, stride,
+        stride > 0 ? input_size_px.height / stride : 0,
+        stride > 0 ? input_size_px.width / stride : 0));
+  }
+  const int h = output.size[2], w = output.size[3];
+  const float* base = output.ptr<float>();
+  const size_t plane = static_cast<size_t>(h) * w;
+  auto at = [&](int c, int y, int x) { return base[c * plane + static_cast<size_t>(y) * w + x]; };
+  std::vector<Detection> out;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const float s = at(0, y, x);
+      if (!(s >= min_score)) continue;
+      bool peak = true;
+      for (int dy = -1; dy <= 1 && peak; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int yy = y + dy, xx = x + dx;
+          if ((dy == 0 && dx == 0) || yy < 0 || xx < 0 || yy >= h || xx >= w) continue;
+          // Ties go to the first cell in raster order.
+          const float n = at(0, yy, xx);
+          if (n > s || (n == s && (dy < 0 || (dy == 0 && dx < 0)))) {
+            peak = false;
+            break;
+          }
+        }
+      }
+      if (!peak) continue;
+      const double cx = (x + at(1, y, x)) * stride, cy = (y + at(2, y, x)) * stride;
+      const double bw = std::exp(std::clamp(at(3, y, x), -8.0f, 8.0f)) * stride;
+      const double bh = std::exp(std::clamp(at(4, y, x), -8.0f, 8.0f)) * stride;
+      Detection d;
+      d.box = Box{cx - bw / 2, cy - bh / 2, bw, bh};
+      d.score = s;
+      d.role = Role::kBall;
+      d.class_id = class_id;
+      out.push_back(d);
+    }
+  }
+  if (out.size() > static_cast<size_t>(kMaxBallHeadCandidates)) {
+    std::stable_sort(out.begin(), out.end(),
+                     [](const Detection& a, const Detection& b) { return a.score > b.score; });
+    out.resize(kMaxBallHeadCandidates);
   }
   return out;
 }

@@ -48,4 +48,21 @@ struct DecodeParams {
 Result<std::vector<Detection>> DecodeYoloOutputs(const std::vector<cv::Mat>& outputs,
                                                  const DecodeParams& params);
 
+// A ball head's output (ModelCard::ball_head_stride): `output` is
+// 1 x 5 x H x W with H x W the input size over `stride`; channel 0 the
+// sigmoid centre score, 1-2 the sigmoid sub-cell offsets (x, y), 3-4 the log
+// box width and height in cells. One candidate per cell whose score reaches
+// min_score and is the largest of its 3x3 neighbourhood (CenterNet's peak
+// extraction: no NMS needed between neighbouring cells), box in
+// network-input pixels, role ball, class `class_id`; at most the
+// kMaxBallHeadCandidates best (a frame holds one ball and a few look-alikes).
+// Errors name a shape that does not fit.
+inline constexpr int kMaxBallHeadCandidates = 16;
+Result<std::vector<Detection>> DecodeBallHead(const cv::Mat& output, int stride,
+                                              cv::Size input_size_px, int class_id,
+                                              float min_score);
+
+// Whether `output` has the shape of a ball head's output for this input.
+bool IsBallHeadOutput(const cv::Mat& output, int stride, cv::Size input_size_px);
+
 }  // namespace touchline

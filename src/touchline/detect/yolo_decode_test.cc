@@ -183,5 +183,52 @@ TEST(DecodeYoloOutputs, DegenerateNonFiniteAndZeroSizedBoxesDropped) {
   EXPECT_TRUE(dets->empty());
 }
 
+// A ball head's 1 x 5 x H x W output (stride 8 on the 64x32 input: 4 x 8
+// cells): two balls, each a local maximum of the centre score; a
+// neighbouring cell with a lower score, a maximum under the minimum score,
+// and a tie (two equal neighbours: the first in raster order is kept) give
+// what CenterNet's 3x3 peak extraction gives.
+TEST(DecodeBallHead, NominalPeaksBoxesAndThreshold) {
+  const int dims[] = {1, 5, 4, 8};
+  cv::Mat out(4, dims, CV_32F, cv::Scalar(0));
+  auto set = [&](int c, int y, int x, float v) { out.ptr<float>()[(c * 4 + y) * 8 + x] = v; };
+  // Ball 1 at cell (x 2, y 1), offsets (0.25, 0.5), 12 x 8 px (log(1.5), log(1)).
+  set(0, 1, 2, 0.9f);
+  set(1, 1, 2, 0.25f);
+  set(2, 1, 2, 0.5f);
+  set(3, 1, 2, std::log(1.5f));
+  set(4, 1, 2, 0.0f);
+  set(0, 1, 3, 0.6f);  // Its neighbour: not a peak.
+  set(0, 3, 6, 0.1f);  // A peak below the minimum score.
+  set(0, 0, 6, 0.5f);  // A tie: (6, 0) is kept, (7, 0) is not.
+  set(0, 0, 7, 0.5f);
+  auto balls = DecodeBallHead(out, 8, kInput, 0, 0.25f);
+  ASSERT_TRUE(balls.has_value()) << balls.error().ToString();
+  ASSERT_EQ(balls->size(), 2u);
+  const Detection& a = (*balls)[0];  // Raster order: (6, 0) first.
+  const Detection& b = (*balls)[1];
+  EXPECT_FLOAT_EQ(a.score, 0.5f);
+  EXPECT_NEAR(a.box.x_px + a.box.w_px / 2, 6 * 8, 1e-4);
+  EXPECT_NEAR(a.box.w_px, 8, 1e-4);  // exp(0) cells.
+  EXPECT_FLOAT_EQ(b.score, 0.9f);
+  EXPECT_EQ(b.role, Role::kBall);
+  EXPECT_EQ(b.class_id, 0);
+  EXPECT_NEAR(b.box.x_px + b.box.w_px / 2, (2 + 0.25) * 8, 1e-4);
+  EXPECT_NEAR(b.box.y_px + b.box.h_px / 2, (1 + 0.5) * 8, 1e-4);
+  EXPECT_NEAR(b.box.w_px, 12, 1e-4);
+  EXPECT_NEAR(b.box.h_px, 8, 1e-4);
+  EXPECT_TRUE(IsBallHeadOutput(out, 8, kInput));
+  EXPECT_FALSE(IsBallHeadOutput(out, 16, kInput));
+}
+
+TEST(DecodeBallHead, InvalidShapeIsNamed) {
+  const int dims[] = {1, 5, 2, 4};
+  cv::Mat out(4, dims, CV_32F, cv::Scalar(0));
+  auto r = DecodeBallHead(out, 8, kInput, 0, 0.25f);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find("[1,5,4,8]"), std::string::npos) << r.error().message;
+  EXPECT_FALSE(DecodeBallHead(Tensor3(kCells, 9), 8, kInput, 0, 0.25f).has_value());
+}
+
 }  // namespace
 }  // namespace touchline
