@@ -42,13 +42,15 @@ STRIDE = 8
 
 class BallHead(nn.Module):
     """kind "conv": two full 3x3 convolutions of 64 channels (about 74k
-    multiply-adds a cell); "dw": a 1x1 reduction to 32 channels and two
+    multiply-adds a cell); "conv32": the same at 32 channels (about 28k);
+    "dw": a 1x1 reduction to 32 channels and two
     depthwise-separable 3x3 blocks (about 5k a cell, the YOLOX head's own
     style). Both see 5x5 cells of the stride-8 features."""
 
     def __init__(self, cin=64, width=64, kind="conv"):
         super().__init__()
-        if kind == "conv":
+        if kind in ("conv", "conv32"):
+            width = 32 if kind == "conv32" else width
             self.body = nn.Sequential(nn.Conv2d(cin, width, 3, padding=1), nn.ReLU(),
                                       nn.Conv2d(width, width, 3, padding=1), nn.ReLU())
         elif kind == "dw":
@@ -174,7 +176,7 @@ def main():
     ap.add_argument("--seed", type=int, default=13)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--max-minutes", type=float, default=0)
-    ap.add_argument("--head", choices=["conv", "dw"], default="conv")
+    ap.add_argument("--head", choices=["conv", "conv32", "dw"], default="conv")
     ap.add_argument("--export", action="store_true")
     ap.add_argument("--export-path", default=with_head)
     ap.add_argument("--export-size", default="960x544")
