@@ -246,7 +246,7 @@ def main():
     t_start = time.time()
     for it in range(start, args.iters):
         rng = np.random.default_rng([args.seed, it])
-        lr = args.lr * min(1.0, (it + 1) / 30) * (0.05 + 0.95 * 0.5 * (1 + math.cos(math.pi * it / args.iters)))
+        lr = T.lr_at(args.lr, it, args.iters)
         for g in opt.param_groups:
             g["lr"] = lr
         xs, bs = [], []

@@ -184,6 +184,12 @@ def yolox_loss(raw, targets, grid, stride, nc, ball_weight=1.0, ball_min_k=1):
     return (5.0 * loss_iou + loss_obj + loss_cls) / n
 
 
+def lr_at(base, it, iters, warmup=30):
+    """Learning rate of iteration `it`: linear warm-up over `warmup`
+    iterations, then cosine from base down to 5 % of it at `iters`."""
+    return base * min(1.0, (it + 1) / warmup) * (0.05 + 0.95 * 0.5 * (1 + math.cos(math.pi * it / iters)))
+
+
 def letterbox(img, w, h):
     s = min(w / img.shape[1], h / img.shape[0])
     nw, nh = int(round(img.shape[1] * s)), int(round(img.shape[0] * s))
@@ -414,7 +420,7 @@ def main():
     it = start
     for it in range(start, args.iters):
         rng = np.random.default_rng([args.seed, it])
-        lr = args.lr * min(1.0, (it + 1) / warmup) * (0.05 + 0.95 * 0.5 * (1 + math.cos(math.pi * it / args.iters)))
+        lr = lr_at(args.lr, it, args.iters, warmup)
         for g in opt.param_groups:
             g["lr"] = lr
         xs, ts = [], []

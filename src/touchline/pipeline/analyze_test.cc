@@ -339,6 +339,19 @@ TEST(RunAnalyze, InvalidInput) {
   EXPECT_NE(RunAnalyze(o).error().message.find("--out"), std::string::npos);
 }
 
+// Writes `text` as a config file, loads it into options for a valid video
+// and output folder, fills the mode defaults and validates: the status of a
+// run with that config.
+Status ValidateConfigText(const std::filesystem::path& file, std::string_view text) {
+  if (auto w = WriteFileAtomic(file, text); !w) return w;
+  AnalyzeOptions o;
+  o.video = "v.mp4";
+  o.out_dir = "out";
+  TL_RETURN_IF_ERROR(LoadAnalyzeConfig(file.string(), &o));
+  o.ApplyModeDefaults();
+  return o.Validate();
+}
+
 // The calibration retry policy's mode defaults (doc/formats.md): post-match
 // tries every 12 frames with the line search on the first and every 10th
 // failed try; real time every 25 frames with the landmark model alone. A
@@ -364,23 +377,11 @@ TEST(AnalyzeConfig, CalibrationRetryDefaultsDependOnTheMode) {
   EXPECT_EQ(given.line_search_every_tries, 3);
   EXPECT_EQ(given.auto_calibration_interval_frames, 6);
   EXPECT_EQ(given.auto_calibration_max_interval_frames, 48);
-  ASSERT_TRUE(WriteFileAtomic(dir / "bad.json", R"({"line_search_every_tries": -2})"));
-  AnalyzeOptions bad;
-  bad.video = "v.mp4";
-  bad.out_dir = "out";
-  ASSERT_TRUE(LoadAnalyzeConfig((dir / "bad.json").string(), &bad));
-  bad.ApplyModeDefaults();
-  const Status s = bad.Validate();
+  const Status s = ValidateConfigText(dir / "bad.json", R"({"line_search_every_tries": -2})");
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message.find("line_search_every_tries"), std::string::npos);
-  ASSERT_TRUE(
-      WriteFileAtomic(dir / "bad_gap.json", R"({"auto_calibration_max_interval_frames": 0})"));
-  AnalyzeOptions bad_gap;
-  bad_gap.video = "v.mp4";
-  bad_gap.out_dir = "out";
-  ASSERT_TRUE(LoadAnalyzeConfig((dir / "bad_gap.json").string(), &bad_gap));
-  bad_gap.ApplyModeDefaults();
-  const Status g = bad_gap.Validate();
+  const Status g =
+      ValidateConfigText(dir / "bad_gap.json", R"({"auto_calibration_max_interval_frames": 0})");
   ASSERT_FALSE(g);
   EXPECT_NE(g.error().message.find("auto_calibration_max_interval_frames"), std::string::npos);
 }
@@ -404,20 +405,11 @@ TEST(AnalyzeConfig, CameraMotionAndCarryKeys) {
   EXPECT_EQ(o.camera_motion.refill_fraction, 1.0);
   EXPECT_EQ(o.carry.max_width_px, 0);
   EXPECT_EQ(o.carry.points_per_box, 12);
-  ASSERT_TRUE(WriteFileAtomic(dir / "cm_bad.json", R"({"carry": {"max_width_px": -5}})"));
-  AnalyzeOptions bad;
-  bad.video = "v.mp4";
-  bad.out_dir = "out";
-  ASSERT_TRUE(LoadAnalyzeConfig((dir / "cm_bad.json").string(), &bad));
-  const Status s = bad.Validate();
+  const Status s = ValidateConfigText(dir / "cm_bad.json", R"({"carry": {"max_width_px": -5}})");
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message.find("max_width_px"), std::string::npos) << s.error().message;
-  ASSERT_TRUE(WriteFileAtomic(dir / "cm_bad2.json", R"({"camera_motion": {"refill_fraction": 1.5}})"));
-  AnalyzeOptions bad2;
-  bad2.video = "v.mp4";
-  bad2.out_dir = "out";
-  ASSERT_TRUE(LoadAnalyzeConfig((dir / "cm_bad2.json").string(), &bad2));
-  const Status s2 = bad2.Validate();
+  const Status s2 =
+      ValidateConfigText(dir / "cm_bad2.json", R"({"camera_motion": {"refill_fraction": 1.5}})");
   ASSERT_FALSE(s2);
   EXPECT_NE(s2.error().message.find("refill_fraction"), std::string::npos) << s2.error().message;
 }
